@@ -1,0 +1,40 @@
+# Adhesive packing toolkit: voro-analyze, fit-eos, dem-pack over one library.
+cmake_minimum_required(VERSION 3.18)
+project(adhesive_packing VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PACK_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PACK_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+
+# Dependencies: Debian packages only (.ci/install-deps installs them).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 1.10 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)
+find_package(CGAL 5.0 REQUIRED)
+find_package(Ceres 2.0 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Threads REQUIRED)
+find_package(TBB QUIET)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Generated header with the toolkit version (for --version and snapshot metadata).
+configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+
+add_subdirectory(src)
+add_subdirectory(fits)
+add_subdirectory(tools)
+
+if(PACK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# pack_fits: Ceres fit models (issue 4).

@@ -1,0 +1,7 @@
+# One library per concept folder (STYLE.md 1); each states its own dependencies.
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(voronoi)
+add_subdirectory(contacts)
+add_subdirectory(theory)
+add_subdirectory(dem)

@@ -1,0 +1,1 @@
+# pack_contacts: to be filled (see the module's issue).

@@ -1,0 +1,66 @@
+// Error hierarchy of the toolkit (STYLE.md section 5).
+// Library code throws one of these; tools map them to exit codes with exit_code().
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace pack {
+
+/// Base of every error the library throws on purpose.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bad file content or bad option value. The message names the place
+/// ("dump.lmp:1043: ..." or "--region: ...") and what was expected.
+class InputError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// An input file that cannot be opened at all (missing, unreadable).
+class MissingInputError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+/// An output that cannot be written (directory missing, exists without --force, disk full).
+class OutputError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Parameters that are each valid but inconsistent together.
+class ModelError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Degenerate geometry or non-finite values met during a computation.
+class NumericalError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A broken invariant: a bug in this toolkit.
+class InternalError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Documented exit codes of every tool (README "Exit codes").
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitUsage = 2,         // bad command line
+  kExitBadData = 3,       // InputError, ModelError: bad content or inconsistent parameters
+  kExitMissingInput = 4,  // MissingInputError
+  kExitCannotWrite = 5,   // OutputError
+  kExitNumerical = 6,     // NumericalError
+  kExitInternal = 70,     // InternalError or any unexpected exception
+};
+
+/// Maps an exception to its documented exit code.
+int exit_code(const std::exception& e) noexcept;
+
+}  // namespace pack

@@ -1,0 +1,30 @@
+// Every tolerance and limit of the toolkit, with the reason for its value (STYLE.md 4).
+#pragma once
+
+namespace pack::tol {
+
+/// Relative slack when checking that an atom lies inside a non-periodic box:
+/// LAMMPS writes coordinates with ~6-16 significant digits, so an atom sitting on
+/// a wall may print just outside it.
+inline constexpr double kBoxEdgeRelative = 1e-9;
+
+/// Invariant check after a tessellation: sum of cell volumes vs box volume.
+/// Exact predicates and double constructions give ~1e-14 here; 1e-9 flags real bugs.
+inline constexpr double kVolumeSumRelative = 1e-9;
+
+/// A power-cell face whose area is below this fraction of the cell's mean face area
+/// is a degenerate (zero-area) face from cospherical points: not counted.
+inline constexpr double kZeroFaceAreaRelative = 1e-12;
+
+/// Default geometric contact tolerance, in units of the smaller radius:
+/// r_ij <= R_i + R_j + tol * min(R_i, R_j).
+inline constexpr double kDefaultContactTolRadii = 1e-6;
+
+/// Largest ratio of radii accepted in one snapshot: CGAL weights are r^2, and a
+/// ratio above 1e6 (weights 1e12 apart) loses every digit of the smaller one.
+inline constexpr double kMaxRadiusRatio = 1e6;
+
+/// Maximum |rel. error| of the JKR contact-radius inversion a(delta) (issue 5).
+inline constexpr double kJkrInversionRelative = 1e-12;
+
+}  // namespace pack::tol

@@ -1,0 +1,1 @@
+# pack_dem: to be filled (see the module's issue).

@@ -1,0 +1,151 @@
+#include "io/csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+
+namespace pack::io {
+
+std::optional<std::size_t> CsvTable::column(const std::string& name) const {
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (columns[c] == name) return c;
+  return std::nullopt;
+}
+
+std::optional<double> CsvTable::optional_number(std::size_t r, std::size_t c) const {
+  const std::string& s = rows.at(r).at(c);
+  if (s.empty()) return std::nullopt;
+  return number(r, c);
+}
+
+double CsvTable::number(std::size_t r, std::size_t c) const {
+  const std::string& s = rows.at(r).at(c);
+  double v = 0;
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  while (b < e && *b == ' ') ++b;
+  while (e > b && e[-1] == ' ') --e;
+  if (b < e && *b == '+') ++b;
+  auto res = std::from_chars(b, e, v);
+  if (b == e || res.ec != std::errc() || res.ptr != e || !std::isfinite(v))
+    throw InputError(source + ":" + std::to_string(line_of_row.at(r)) + ": column '" +
+                     columns.at(c) + "': expected a finite number, found '" + s + "'");
+  return v;
+}
+
+namespace {
+std::vector<std::string> split_line(const std::string& line, const std::string& where) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    char ch = line[k];
+    if (quoted) {
+      if (ch == '"') {
+        if (k + 1 < line.size() && line[k + 1] == '"') {
+          cur += '"';
+          ++k;
+        } else {
+          quoted = false;
+        }
+      } else {
+        cur += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (ch != '\r') {
+      cur += ch;
+    }
+  }
+  if (quoted) throw InputError(where + ": unterminated quoted field");
+  out.push_back(cur);
+  return out;
+}
+}  // namespace
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw MissingInputError(path + ": cannot open for reading");
+  CsvTable t;
+  t.source = path;
+  std::string line;
+  long lineno = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line[0] == '#') {
+      t.comments.push_back(line.substr(1));
+      continue;
+    }
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const std::string where = path + ":" + std::to_string(lineno);
+    auto fields = split_line(line, where);
+    if (!have_header) {
+      for (auto& f : fields) {
+        auto b = f.find_first_not_of(' '), e = f.find_last_not_of(' ');
+        f = b == std::string::npos ? "" : f.substr(b, e - b + 1);
+      }
+      t.columns = std::move(fields);
+      have_header = true;
+      continue;
+    }
+    if (fields.size() != t.columns.size())
+      throw InputError(where + ": expected " + std::to_string(t.columns.size()) +
+                       " comma-separated fields (as in the header), found " +
+                       std::to_string(fields.size()));
+    t.rows.push_back(std::move(fields));
+    t.line_of_row.push_back(lineno);
+  }
+  if (!have_header) throw InputError(path + ": no header row (empty CSV file)");
+  return t;
+}
+
+std::string csv_escape(const std::string& field) {
+  if (field.find_first_of(",\"\n") == std::string::npos) return field;
+  std::string out = "\"";
+  for (char ch : field) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+void write_csv(const std::string& path, const std::vector<std::string>& columns,
+               const std::vector<std::vector<std::string>>& rows,
+               const std::vector<std::string>& header_comments, bool overwrite, bool append) {
+  CsvTable existing;
+  const bool appending = append && std::filesystem::exists(path);
+  if (appending) {
+    existing = read_csv(path);
+    if (existing.columns != columns)
+      throw OutputError(path + ": cannot append, its columns differ from the new rows");
+  }
+  AtomicFile f(path, overwrite || appending);
+  auto& out = f.stream();
+  const auto& comments = appending ? existing.comments : header_comments;
+  for (const auto& c : comments) out << '#' << (appending ? "" : " ") << c << '\n';
+  auto put = [&](const std::vector<std::string>& r) {
+    for (std::size_t k = 0; k < r.size(); ++k) out << (k ? "," : "") << csv_escape(r[k]);
+    out << '\n';
+  };
+  put(columns);
+  if (appending)
+    for (const auto& r : existing.rows) put(r);
+  for (const auto& r : rows) {
+    if (r.size() != columns.size())
+      throw InternalError(path + ": row with " + std::to_string(r.size()) + " fields for " +
+                          std::to_string(columns.size()) + " columns");
+    put(r);
+  }
+  f.commit();
+}
+
+}  // namespace pack::io

@@ -1,0 +1,75 @@
+// Reading and writing snapshots: LAMMPS text dumps (plain or gzip) and the project's
+// H5MD (HDF5) files. The format of an input is detected from its first bytes.
+// Layout of our H5MD files: README.md, section "Snapshot file format (H5MD)".
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/snapshot.h"
+
+namespace pack::io {
+
+/// Which frame(s) of a multi-frame file to read. Default: the last one.
+struct FrameSelection {
+  std::optional<long> index;     // 0-based frame index; negative counts from the end (-1 = last)
+  std::optional<long> timestep;  // the frame with this timestep
+  bool all = false;              // every frame
+};
+
+enum class FileFormat { LammpsDump, LammpsDumpGzip, H5md, Unknown };
+
+/// Detects the format from magic bytes (HDF5 signature, gzip 1f 8b, "ITEM:" text).
+/// Throws MissingInputError if the file cannot be opened.
+FileFormat detect_format(const std::string& path);
+
+/// Reads the selected frames of a LAMMPS dump or H5MD file. Every snapshot is
+/// validated (Snapshot::validate_and_wrap) and has `source` set to "path frame K".
+/// Throws InputError naming the file and line/dataset for any bad content.
+std::vector<Snapshot> read_snapshots(const std::string& path, const FrameSelection& sel = {});
+/// The one selected frame (sel.all must be false).
+Snapshot read_snapshot(const std::string& path, const FrameSelection& sel = {});
+
+/// Streaming reader of LAMMPS text dumps: one frame in memory at a time, so a frame of
+/// 1e6 atoms never needs the whole file. Columns are found by name (id type x y z |
+/// xs ys zs | xu yu zu, radius | diameter, vx vy vz, omegax omegay omegaz); boundary
+/// flags pp/ff/fs/fm/ss/sm per axis (only pp is periodic). Gzip detected by magic bytes.
+/// Triclinic boxes are refused with a clear message.
+class LammpsDumpReader {
+ public:
+  explicit LammpsDumpReader(const std::string& path);
+  ~LammpsDumpReader();
+  LammpsDumpReader(LammpsDumpReader&&) noexcept;
+  /// Reads the next frame into `out`; false at end of file. Throws InputError.
+  bool next(Snapshot& out);
+  /// Skips the next frame without parsing atom lines; returns its timestep, or nullopt at EOF.
+  std::optional<std::int64_t> skip();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A named per-particle column to write beside the standard ones (e.g. "volume").
+struct ExtraColumn {
+  std::string name;
+  std::vector<double> values;  // one per particle
+};
+
+/// Writes `s` as a LAMMPS text dump (ITEM: TIMESTEP ... ITEM: ATOMS id type x y z radius
+/// [vx vy vz] [omegax omegay omegaz] [extra...]), 17 significant digits, atomically.
+void write_lammps_dump(const std::string& path, const Snapshot& s,
+                       const std::vector<ExtraColumn>& extra = {}, bool overwrite = false);
+
+/// Writes a LAMMPS pair/local-like contact file (ITEM: ENTRIES id1 id2 fx fy fz ...)
+/// of s.contacts, atomically. Floor contacts have id2 = 0.
+void write_lammps_contacts(const std::string& path, const Snapshot& s, bool overwrite = false);
+
+/// Writes `s` as H5MD (one frame), with its contacts and metadata and any extra
+/// per-particle arrays under /particles/all/<name>/value. Atomic (temp + rename).
+void write_h5md(const std::string& path, const Snapshot& s,
+                const std::vector<ExtraColumn>& extra = {}, bool overwrite = false);
+
+}  // namespace pack::io

@@ -1,0 +1,1 @@
+# pack_theory: to be filled (see the module's issue).

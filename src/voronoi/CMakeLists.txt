@@ -1,0 +1,1 @@
+# pack_voronoi: to be filled (see the module's issue).

@@ -20,6 +20,10 @@ struct TessellationOptions {
   bool faces = true;      // per-cell face lists (neighbour, area, h_ij, normal)
   bool polygons = false;  // face polygons (vertices), needed by the exact omega_s
   int threads = 1;        // results are identical for any thread count
+  /// Target number of particles owned by one block (each block is triangulated on its
+  /// own with a ghost margin; see DOCS). 0 = automatic. The block layout depends only on
+  /// the input and this value, never on `threads`.
+  std::size_t block_points = 0;
 };
 
 /// Flags of Tessellation::status (bits).
@@ -55,6 +59,13 @@ struct Tessellation {
   std::size_t n_empty = 0, n_clipped = 0, n_unbounded = 0, n_centre_outside = 0;
   /// |sum of volumes - box volume| / box volume when every cell is bounded, else -1.
   double volume_sum_error = -1;
+
+  // Work statistics (for benchmarks and diagnostics; they do not affect results).
+  std::size_t n_blocks = 0;          // blocks triangulated
+  std::size_t n_repaired = 0;        // cells recomputed with a larger margin (margin test failed)
+  std::size_t n_duplicates = 0;      // exact duplicate centres (the loser is an empty cell)
+  std::size_t n_vertices_inserted = 0;  // points inserted into CGAL, ghosts included
+  std::size_t max_block_vertices = 0;   // largest single triangulation (bounds memory)
 
   std::size_t size() const { return volume.size(); }
   /// Number of faces of cell i with non-zero area (wall faces included).

@@ -1,0 +1,758 @@
+// Power (Laguerre) tessellation through CGAL's Regular_triangulation_3.
+//
+// Algorithm (DOCS-voronoi.md has the long version):
+// 1. Open axes are "unfolded" by the reflection group of their two walls: every point x
+//    has mirror images 2 hi - x, 2 lo - x, ... With them the cell of i restricted to the
+//    slab lo <= z <= hi is exactly the cell of the unfolded system (the slab is a
+//    fundamental chamber of the reflection group, so no image is nearer to a point of
+//    the slab than the original), and the face between i and its own mirror is the wall.
+//    Periodic axes get translated images. The unfolded system fills all space.
+// 2. The box is tiled into blocks. Each block triangulates its own particles plus every
+//    image within a margin m of the block, spatially sorted (CGAL's range insert).
+// 3. A cell is accepted only if every incident tetrahedron is finite and its power sphere
+//    (orthocentre c, squared orthoradius R2) cannot be entered by any point that was left
+//    out: every left-out point q lies outside the block + margin, at distance >= D(c), so
+//    |c - q|^2 - w_q >= D^2 - w_max; D^2 >= R2 + w_max proves the tetrahedron is one of
+//    the global regular triangulation, and a closed star of such tetrahedra is the exact
+//    cell. Cells failing the test are recomputed alone with a growing margin.
+// 4. Faces are dual to Delaunay edges: the polygon of power vertices around edge (i, j).
+//    Volume = sum over faces of the fan of tetrahedra from the centre (signed, so it also
+//    holds when the centre is outside its cell).
+#include "voronoi/tessellation.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <Eigen/Geometry>  // cross products
+#include <CGAL/Regular_triangulation_3.h>
+#include <CGAL/Regular_triangulation_cell_base_3.h>
+#include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "core/errors.h"
+#include "core/tolerances.h"
+#include "voronoi/tessellation_internal.h"
+
+namespace pack::voronoi {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using WPoint = K::Weighted_point_3;
+using Point = K::Point_3;
+
+// Hidden points are never needed (we never remove vertices): an empty container instead
+// of the default std::list saves 16 bytes per tetrahedron.
+struct NoHiddenPoints {
+  using iterator = WPoint*;
+  using const_iterator = const WPoint*;
+  iterator end() { return nullptr; }
+  const_iterator end() const { return nullptr; }
+};
+
+using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<std::uint64_t, K, Vb0>;
+using Cb0 = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
+                                                    CGAL::Discard_hidden_points, NoHiddenPoints>;
+using Cb = CGAL::Triangulation_cell_base_with_info_3<std::int32_t, K, Cb0>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, CGAL::Sequential_tag>;
+using Rt = CGAL::Regular_triangulation_3<K, Tds>;
+
+using detail::key_code;
+using detail::key_index;
+using detail::pack_key;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Margin of a block, in mean particle spacings, plus the largest radius: most power
+/// spheres of a random packing have radii below one spacing, and a boundary cell's
+/// vertices lie up to ~1 spacing outside its block (measured: see DOCS-voronoi.md).
+constexpr double kMarginSpacings = 2.5;
+/// Growth factor of the margin when a cell fails the margin test.
+constexpr double kMarginGrowth = 1.6;
+constexpr int kMaxMarginSteps = 40;
+/// Default number of particles owned by one block: bounds the memory of one
+/// triangulation (~0.7 kB per vertex) while keeping the ghost overhead moderate.
+constexpr std::size_t kDefaultBlockPoints = 60000;
+
+/// Everything shared read-only by the blocks.
+struct Prepared {
+  Box box;
+  std::array<double, 3> length{};
+  std::vector<Vec3> pos;       // wrapped centres
+  std::vector<double> weight;  // r^2
+  std::vector<std::uint8_t> alive;  // 0: exact duplicate that lost (empty cell)
+  double w_max = 0;
+  double spacing = 0;
+  // Bin grid over the box (CSR).
+  std::array<int, 3> nbin{1, 1, 1};
+  std::vector<std::uint32_t> bin_start, bin_items;
+  OpenBoundary open = OpenBoundary::Clip;
+  bool want_faces = true, want_polygons = false;
+
+  int bin_of(int axis, double x) const {
+    int b = int(std::floor((x - box.lo[axis]) / length[axis] * nbin[axis]));
+    return std::clamp(b, 0, nbin[axis] - 1);
+  }
+};
+
+/// One unfolded bin row along an axis: which real bin it shows and how.
+struct AxisImage {
+  int real_bin;
+  int code;
+  bool reflect;
+  double offset;  // x' = (reflect ? -x : x) + offset
+};
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  std::int64_t q = a / b;
+  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+  return q;
+}
+
+std::vector<AxisImage> axis_images(const Prepared& P, int a, double rlo, double rhi) {
+  const int n = P.nbin[a];
+  const double L = P.length[a], lo = P.box.lo[a], hi = P.box.hi[a];
+  const double w = L / n;
+  const std::int64_t bmin = std::int64_t(std::floor((rlo - lo) / w)) - 1;
+  const std::int64_t bmax = std::int64_t(std::floor((rhi - lo) / w)) + 1;
+  std::vector<AxisImage> out;
+  for (std::int64_t b = bmin; b <= bmax; ++b) {
+    AxisImage im{};
+    if (P.box.periodic[a]) {
+      std::int64_t k = floor_div(b, n);
+      im.real_bin = int(b - k * n);
+      im.code = int(k);
+      im.reflect = false;
+      im.offset = double(k) * L;
+    } else {
+      const std::int64_t period = 2 * std::int64_t(n);
+      std::int64_t q = floor_div(b, period);
+      std::int64_t r = b - q * period;
+      if (r < n) {
+        im.real_bin = int(r);
+        im.code = int(2 * q);
+        im.reflect = false;
+        im.offset = double(2 * q) * L;
+      } else {
+        im.real_bin = int(period - 1 - r);
+        im.code = int(2 * q + 1);
+        im.reflect = true;
+        im.offset = 2 * hi + double(2 * q) * L;
+      }
+    }
+    if (std::abs(im.code) > detail::kMaxImageCode)
+      throw NumericalError("tessellation: the ghost margin spans more than " +
+                           std::to_string(detail::kMaxImageCode) +
+                           " box lengths along axis " + std::to_string(a) +
+                           " (box far too small for the number of particles?)");
+    out.push_back(im);
+  }
+  return out;
+}
+
+/// Per-cell output of a block, flat.
+struct BlockOut {
+  std::vector<std::uint32_t> owned;        // particle indices, ascending
+  std::vector<std::uint32_t> face_begin;   // size owned+1, into faces
+  std::vector<Face> faces;
+  std::vector<std::uint64_t> face_key;     // neighbour image key (for the symmetry check)
+  std::vector<std::uint32_t> vert_begin;   // size faces+1, into verts (if polygons)
+  std::vector<Vec3> verts;
+  std::vector<double> volume;              // per owned
+  std::vector<std::uint8_t> status;        // per owned
+  std::vector<std::uint32_t> failed;       // owned particles whose cell failed the test
+  std::uint64_t hash = 0;                  // symmetry hash of the accepted faces
+  std::size_t vertices = 0;
+};
+
+std::uint64_t mix64(std::uint64_t x) {
+  x ^= x >> 33;
+  x *= 0xff51afd7ed558ccdULL;
+  x ^= x >> 33;
+  x *= 0xc4ceb9fe1a85ec53ULL;
+  x ^= x >> 33;
+  return x;
+}
+
+/// Contribution of the directed face i -> (j, periodic shift s) to a hash that sums to
+/// zero (mod 2^64) exactly when every face appears once from each side.
+std::uint64_t face_hash(std::uint32_t i, std::uint32_t j, const std::array<int, 3>& s) {
+  bool forward = i < j;
+  // A face with the particle's own periodic image: the pair (s, -s) appears in one list.
+  if (i == j) forward = s[0] > 0 || (s[0] == 0 && (s[1] > 0 || (s[1] == 0 && s[2] > 0)));
+  std::uint32_t a = forward ? i : j, b = forward ? j : i;
+  int sg = forward ? 1 : -1;
+  std::uint64_t h = mix64((std::uint64_t(a) << 32) | b);
+  for (int k = 0; k < 3; ++k) h = mix64(h ^ std::uint64_t(std::uint32_t(sg * s[k] + 1000)));
+  return forward ? h : std::uint64_t(0) - h;
+}
+
+struct Tet {
+  Vec3 c;
+  bool ok;    // power sphere proven inside the margin
+  bool wall;  // has a mirror-image vertex: the power vertex lies on an open wall
+};
+
+/// Triangulates the particles `owned` (all within [blo, bhi]) with margin m and extracts
+/// their cells. Cells that fail the margin test go to out.failed.
+void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
+               const std::array<double, 3>& blo, const std::array<double, 3>& bhi, double m,
+               BlockOut& out) {
+  out = BlockOut{};
+  out.owned = owned;
+  const std::size_t n_own = owned.size();
+  out.volume.assign(n_own, 0.0);
+  out.status.assign(n_own, 0);
+  out.face_begin.assign(1, 0);
+  if (P.want_polygons) out.vert_begin.assign(1, 0);
+
+  std::array<double, 3> rlo{}, rhi{};
+  for (int a = 0; a < 3; ++a) {
+    rlo[a] = blo[a] - m;
+    rhi[a] = bhi[a] + m;
+  }
+  // Gather every image inside the region.
+  std::array<std::vector<AxisImage>, 3> rows;
+  for (int a = 0; a < 3; ++a) rows[a] = axis_images(P, a, rlo[a], rhi[a]);
+  std::vector<std::pair<WPoint, std::uint64_t>> pts;
+  for (const AxisImage& ix : rows[0])
+    for (const AxisImage& iy : rows[1])
+      for (const AxisImage& iz : rows[2]) {
+        const std::size_t bin =
+            (std::size_t(iz.real_bin) * P.nbin[1] + iy.real_bin) * P.nbin[0] + ix.real_bin;
+        for (std::uint32_t t = P.bin_start[bin]; t < P.bin_start[bin + 1]; ++t) {
+          const std::uint32_t i = P.bin_items[t];
+          const Vec3& x = P.pos[i];
+          const double px = (ix.reflect ? -x[0] : x[0]) + ix.offset;
+          if (px < rlo[0] || px > rhi[0]) continue;
+          const double py = (iy.reflect ? -x[1] : x[1]) + iy.offset;
+          if (py < rlo[1] || py > rhi[1]) continue;
+          const double pz = (iz.reflect ? -x[2] : x[2]) + iz.offset;
+          if (pz < rlo[2] || pz > rhi[2]) continue;
+          // The unshifted image is the particle itself, bit for bit.
+          Point p = (ix.code == 0 && iy.code == 0 && iz.code == 0) ? Point(x[0], x[1], x[2])
+                                                                   : Point(px, py, pz);
+          pts.emplace_back(WPoint(p, P.weight[i]), pack_key(i, ix.code, iy.code, iz.code));
+        }
+      }
+  out.vertices = pts.size();
+
+  Rt T;
+  T.insert(pts.begin(), pts.end());  // spatially sorts (Hilbert) before inserting
+  std::vector<std::pair<WPoint, std::uint64_t>>().swap(pts);
+  for (auto c = T.all_cells_begin(); c != T.all_cells_end(); ++c) c->info() = -1;
+
+  std::vector<Rt::Vertex_handle> vh(n_own);
+  for (auto v = T.finite_vertices_begin(); v != T.finite_vertices_end(); ++v) {
+    const std::uint64_t key = v->info();
+    if (key_code(key, 0) != 0 || key_code(key, 1) != 0 || key_code(key, 2) != 0) continue;
+    auto it = std::lower_bound(owned.begin(), owned.end(), key_index(key));
+    if (it != owned.end() && *it == key_index(key)) vh[it - owned.begin()] = v;
+  }
+
+  const auto ortho = T.geom_traits().construct_weighted_circumcenter_3_object();
+  std::vector<Tet> tets;
+  std::vector<Rt::Cell_handle> cells;
+  struct Nb {
+    Rt::Vertex_handle w;
+    Rt::Cell_handle c;
+    int iv, iw;
+  };
+  std::vector<Nb> nbs;
+  std::vector<Vec3> poly;
+  std::vector<bool> poly_wall;
+  const double slack = tol::kMarginSlackRelative * m * m;
+
+  for (std::size_t li = 0; li < n_own; ++li) {
+    const std::uint32_t i = owned[li];
+    auto close_cell = [&]() {
+      out.face_begin.push_back(std::uint32_t(out.faces.size()));
+    };
+    Rt::Vertex_handle v = vh[li];
+    if (v == Rt::Vertex_handle()) {  // hidden point: empty power cell
+      out.status[li] = kCellEmpty;
+      close_cell();
+      continue;
+    }
+    cells.clear();
+    T.incident_cells(v, std::back_inserter(cells));
+    bool ok = true;
+    for (Rt::Cell_handle c : cells) {
+      if (T.is_infinite(c)) {
+        ok = false;
+        break;
+      }
+      if (c->info() < 0) {
+        Tet t{};
+        const Point q = ortho(c->vertex(0)->point(), c->vertex(1)->point(),
+                              c->vertex(2)->point(), c->vertex(3)->point());
+        t.c = Vec3(q.x(), q.y(), q.z());
+        const WPoint& p0 = c->vertex(0)->point();
+        const double R2 = CGAL::squared_distance(q, p0.point()) - p0.weight();
+        double D = kInf;
+        for (int a = 0; a < 3; ++a) D = std::min({D, t.c[a] - rlo[a], rhi[a] - t.c[a]});
+        t.ok = std::isfinite(R2) && D > 0 && D * D >= R2 + P.w_max + slack;
+        t.wall = false;
+        for (int k = 0; k < 4; ++k) {
+          const std::uint64_t key = c->vertex(k)->info();
+          for (int a = 0; a < 3; ++a)
+            if (!P.box.periodic[a] && key_code(key, a) != 0) t.wall = true;
+        }
+        c->info() = std::int32_t(tets.size());
+        tets.push_back(t);
+      }
+      if (!tets[c->info()].ok) {
+        ok = false;
+        break;
+      }
+    }
+    if (!ok) {
+      out.failed.push_back(i);
+      close_cell();
+      continue;
+    }
+    nbs.clear();
+    for (Rt::Cell_handle c : cells) {
+      const int iv = c->index(v);
+      for (int k = 0; k < 4; ++k) {
+        if (k == iv) continue;
+        Rt::Vertex_handle w = c->vertex(k);
+        bool seen = false;
+        for (const Nb& nb : nbs)
+          if (nb.w == w) {
+            seen = true;
+            break;
+          }
+        if (!seen) nbs.push_back({w, c, iv, k});
+      }
+    }
+    const Vec3 xi = P.pos[i];
+    const double wi = P.weight[i];
+    double volume = 0;
+    std::uint8_t status = 0;
+    bool has_wall = false;
+    int kept = 0;
+    const std::uint32_t first_face = std::uint32_t(out.faces.size());
+    for (const Nb& nb : nbs) {
+      poly.clear();
+      poly_wall.clear();
+      Rt::Cell_circulator cc = T.incident_cells(nb.c, nb.iv, nb.iw), done = cc;
+      do {
+        const Tet& t = tets[cc->info()];
+        poly.push_back(t.c - xi);
+        poly_wall.push_back(t.wall);
+      } while (++cc != done);
+      const WPoint& wp = nb.w->point();
+      const Vec3 d(wp.x() - xi[0], wp.y() - xi[1], wp.z() - xi[2]);
+      const double r2 = d.squaredNorm();
+      // Vector area and signed fan volume (tetrahedra centre, q0, qk, qk+1).
+      Vec3 A = Vec3::Zero();
+      double fan = 0;
+      for (std::size_t k = 0; k < poly.size(); ++k) A += poly[k].cross(poly[(k + 1) % poly.size()]);
+      A *= 0.5;
+      for (std::size_t k = 1; k + 1 < poly.size(); ++k) fan += poly[0].dot(poly[k].cross(poly[k + 1]));
+      fan /= 6.0;
+      const bool reversed = A.dot(d) < 0;
+      volume += reversed ? -fan : fan;
+      const double area = A.norm();
+      if (!(area >= tol::kTinyFaceAreaRelative * r2)) continue;  // degenerate remnant
+      const std::uint64_t key = nb.w->info();
+      const std::uint32_t j = key_index(key);
+      std::int64_t neighbour = j;
+      bool wall_face = false;
+      for (int a = 0; a < 3; ++a) {
+        const int code = key_code(key, a);
+        if (P.box.periodic[a] || code == 0) continue;
+        bool own_mirror = j == i && (code == 1 || code == -1);
+        for (int b = 0; b < 3; ++b)
+          if (b != a && key_code(key, b) != 0) own_mirror = false;
+        if (!own_mirror) {
+          std::ostringstream msg;
+          msg << "tessellation: cell of particle index " << i << " has a face of area " << area
+              << " with a mirror image of particle index " << j
+              << " (only its own mirror may bound it): internal error";
+          throw InternalError(msg.str());
+        }
+        neighbour = kWallFace - (2 * a + (code > 0 ? 1 : 0));
+        wall_face = true;
+      }
+      const double r = std::sqrt(r2);
+      Face f;
+      f.neighbour = neighbour;
+      f.area = area;
+      // PHYSICS.md: h_ij = (r_ij^2 + R_i^2 - R_j^2) / (2 r_ij); for the own mirror it is
+      // the distance to the wall.
+      f.distance = (r2 + wi - wp.weight()) / (2 * r);
+      f.normal = d / r;
+      ++kept;
+      if (wall_face) {
+        has_wall = true;
+        if (P.open == OpenBoundary::Mark) continue;  // no wall faces on unbounded cells
+      } else {
+        if (f.distance < 0) status |= kCellCentreOutside;
+        bool touches = false;
+        for (bool b : poly_wall) touches = touches || b;
+        if (P.open == OpenBoundary::Mark && touches) f.area = kInf;  // face reaches the wall
+        const std::array<int, 3> shift{key_code(key, 0), key_code(key, 1), key_code(key, 2)};
+        out.hash += face_hash(i, j, shift);
+      }
+      if (!P.want_faces) continue;
+      out.faces.push_back(f);
+      out.face_key.push_back(key);
+      if (P.want_polygons) {
+        const double merge = tol::kPolygonVertexMergeRelative * r;
+        const std::size_t start = out.verts.size();
+        const std::size_t n = poly.size();
+        for (std::size_t k = 0; k < n; ++k) {
+          const Vec3& q = poly[reversed ? n - 1 - k : k];
+          if (out.verts.size() > start && (q - out.verts.back()).norm() <= merge) continue;
+          out.verts.push_back(q);
+        }
+        while (out.verts.size() > start + 1 && (out.verts.back() - out.verts[start]).norm() <= merge)
+          out.verts.pop_back();
+        out.vert_begin.push_back(std::uint32_t(out.verts.size()));
+      }
+    }
+    if (kept == 0) {  // every face is a degenerate remnant: a cell of zero volume
+      out.faces.resize(first_face);
+      out.face_key.resize(first_face);
+      if (P.want_polygons) {
+        out.vert_begin.resize(first_face + 1);
+        out.verts.resize(out.vert_begin.back());
+      }
+      out.status[li] = kCellEmpty;
+      close_cell();
+      continue;
+    }
+    if (has_wall) status |= (P.open == OpenBoundary::Clip ? kCellClipped : kCellUnbounded);
+    out.volume[li] = volume;
+    out.status[li] = status;
+    close_cell();
+  }
+  out.face_begin.resize(n_own + 1);
+}
+
+}  // namespace
+
+Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
+  const std::size_t n = s.size();
+  const std::string where = s.source.empty() ? std::string("tessellation") : s.source;
+  if (s.radius.size() != n)
+    throw InputError(where + ": " + std::to_string(n) + " positions but " +
+                     std::to_string(s.radius.size()) + " radii");
+  if (n >= (std::size_t(1) << 32) - 1)
+    throw InputError(where + ": more than 2^32 particles are not supported");
+  s.box.validate(where);
+  auto pid = [&](std::size_t i) {
+    return i < s.id.size() ? std::to_string(s.id[i]) : "#" + std::to_string(i);
+  };
+
+  Prepared P;
+  P.box = s.box;
+  P.open = opt.open;
+  P.want_faces = opt.faces || opt.polygons;
+  P.want_polygons = opt.polygons;
+  for (int a = 0; a < 3; ++a) P.length[a] = s.box.length(a);
+  P.pos.resize(n);
+  P.weight.resize(n);
+  P.alive.assign(n, 1);
+  double r_min = kInf, r_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = s.radius[i];
+    Vec3 x = s.position[i];
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]) ||
+        !std::isfinite(r) || !(r > 0)) {
+      std::ostringstream msg;
+      msg << where << ": particle id " << pid(i) << ": expected a finite position and radius > 0,"
+          << " found position (" << x[0] << ", " << x[1] << ", " << x[2] << ") radius " << r;
+      throw InputError(msg.str());
+    }
+    x = s.box.wrap(x);
+    for (int a = 0; a < 3; ++a) {
+      if (s.box.periodic[a]) {
+        // wrap() can round up to hi exactly; the half-open box needs x < hi.
+        if (x[a] >= s.box.hi[a]) x[a] = s.box.lo[a];
+      } else if (!(x[a] > s.box.lo[a] && x[a] < s.box.hi[a])) {
+        std::ostringstream msg;
+        msg << where << ": particle id " << pid(i) << ": coordinate " << "xyz"[a] << " = " << x[a]
+            << " is not strictly inside the open box side [" << s.box.lo[a] << ", "
+            << s.box.hi[a] << "]: its cell would be cut by its own mirror image (enlarge the box)";
+        throw InputError(msg.str());
+      }
+    }
+    P.pos[i] = x;
+    P.weight[i] = r * r;
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  Tessellation out;
+  out.volume.assign(n, 0.0);
+  out.status.assign(n, 0);
+  out.face_offset.assign(n + 1, 0);
+  if (opt.polygons) out.vertex_offset.assign(1, 0);
+  if (n == 0) {
+    out.volume_sum_error = -1;
+    return out;
+  }
+  if (r_max / r_min > tol::kMaxRadiusRatio) {
+    std::ostringstream msg;
+    msg << where << ": radius ratio " << r_max / r_min << " exceeds " << tol::kMaxRadiusRatio
+        << " (weights r^2 would lose every digit of the smallest)";
+    throw NumericalError(msg.str());
+  }
+  P.w_max = r_max * r_max;
+  P.spacing = std::cbrt(s.box.volume() / double(n));
+
+  // Exact duplicates: the larger sphere owns the cell (equal: the lower index).
+  {
+    std::vector<std::uint32_t> ord(n);
+    for (std::size_t i = 0; i < n; ++i) ord[i] = std::uint32_t(i);
+    auto lex = [&](std::uint32_t a, std::uint32_t b) {
+      const Vec3 &p = P.pos[a], &q = P.pos[b];
+      if (p[0] != q[0]) return p[0] < q[0];
+      if (p[1] != q[1]) return p[1] < q[1];
+      if (p[2] != q[2]) return p[2] < q[2];
+      if (P.weight[a] != P.weight[b]) return P.weight[a] > P.weight[b];
+      return a < b;
+    };
+    std::sort(ord.begin(), ord.end(), lex);
+    for (std::size_t k = 1; k < n; ++k)
+      if (P.pos[ord[k]] == P.pos[ord[k - 1]]) {
+        P.alive[ord[k]] = 0;
+        ++out.n_duplicates;
+      }
+  }
+
+  // Bins of ~2 spacings (a few particles each) for gathering images.
+  for (int a = 0; a < 3; ++a)
+    P.nbin[a] = int(std::clamp(std::floor(P.length[a] / (1.5 * P.spacing)), 1.0, 4096.0));
+  const std::size_t nbins = std::size_t(P.nbin[0]) * P.nbin[1] * P.nbin[2];
+  P.bin_start.assign(nbins + 1, 0);
+  std::vector<std::uint32_t> bin_of_p(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!P.alive[i]) continue;
+    const Vec3& x = P.pos[i];
+    bin_of_p[i] = std::uint32_t((std::size_t(P.bin_of(2, x[2])) * P.nbin[1] + P.bin_of(1, x[1])) *
+                                    P.nbin[0] + P.bin_of(0, x[0]));
+    ++P.bin_start[bin_of_p[i] + 1];
+  }
+  for (std::size_t b = 0; b < nbins; ++b) P.bin_start[b + 1] += P.bin_start[b];
+  P.bin_items.resize(P.bin_start[nbins]);
+  {
+    std::vector<std::uint32_t> fill(P.bin_start.begin(), P.bin_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (P.alive[i]) P.bin_items[fill[bin_of_p[i]]++] = std::uint32_t(i);
+  }
+  std::vector<std::uint32_t>().swap(bin_of_p);
+
+  // Blocks: split the longest block side until blocks hold ~block_points particles.
+  const std::size_t target = opt.block_points ? opt.block_points : kDefaultBlockPoints;
+  std::array<int, 3> nblk{1, 1, 1};
+  while (double(n) / (double(nblk[0]) * nblk[1] * nblk[2]) > double(target)) {
+    int a = 0;
+    for (int b = 1; b < 3; ++b)
+      if (P.length[b] / nblk[b] > P.length[a] / nblk[a]) a = b;
+    ++nblk[a];
+  }
+  const std::size_t nb_total = std::size_t(nblk[0]) * nblk[1] * nblk[2];
+  std::vector<std::vector<std::uint32_t>> block_owned(nb_total);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!P.alive[i]) continue;
+    std::size_t b = 0;
+    for (int a = 2; a >= 0; --a) {
+      int k = int(std::floor((P.pos[i][a] - s.box.lo[a]) / P.length[a] * nblk[a]));
+      b = b * nblk[a] + std::clamp(k, 0, nblk[a] - 1);
+    }
+    block_owned[b].push_back(std::uint32_t(i));
+  }
+  const double margin0 = kMarginSpacings * P.spacing + r_max;
+
+  // Work list: blocks first; then cells that failed, each alone with a larger margin.
+  struct Job {
+    std::vector<std::uint32_t> owned;
+    std::array<double, 3> lo, hi;
+    double margin;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t b = 0; b < nb_total; ++b) {
+    Job j;
+    std::size_t rem = b;
+    for (int a = 0; a < 3; ++a) {
+      const int k = int(rem % nblk[a]);
+      rem /= nblk[a];
+      j.lo[a] = s.box.lo[a] + P.length[a] * k / nblk[a];
+      j.hi[a] = s.box.lo[a] + P.length[a] * (k + 1) / nblk[a];
+    }
+    j.owned = std::move(block_owned[b]);
+    j.margin = margin0;
+    if (!j.owned.empty()) jobs.push_back(std::move(j));
+  }
+  out.n_blocks = jobs.size();
+
+  std::vector<BlockOut> results;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> where_cell(n, {~0u, 0u});
+  const int threads = std::max(1, opt.threads);
+  for (int step = 0; !jobs.empty(); ++step) {
+    if (step > kMaxMarginSteps)
+      throw NumericalError(where + ": " + std::to_string(jobs.size()) +
+                           " cells could not be proven correct even with a margin of " +
+                           std::to_string(jobs.front().margin) + " (degenerate input?)");
+    const std::size_t base = results.size();
+    results.resize(base + jobs.size());
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    auto worker = [&]() {
+      for (;;) {
+        const std::size_t k = next.fetch_add(1);
+        if (k >= jobs.size()) return;
+        try {
+          run_block(P, jobs[k].owned, jobs[k].lo, jobs[k].hi, jobs[k].margin, results[base + k]);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+          next = jobs.size();
+        }
+      }
+    };
+    const int nt = int(std::min<std::size_t>(threads, jobs.size()));
+    if (nt <= 1) {
+      worker();
+    } else {
+      std::vector<std::thread> pool;
+      for (int t = 0; t < nt; ++t) pool.emplace_back(worker);
+      for (auto& t : pool) t.join();
+    }
+    if (error) std::rethrow_exception(error);
+    // Failed cells become single-cell jobs with a grown margin (deterministic order).
+    std::vector<Job> retry;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      BlockOut& r = results[base + k];
+      out.n_vertices_inserted += r.vertices;
+      out.max_block_vertices = std::max(out.max_block_vertices, r.vertices);
+      for (std::uint32_t i : r.failed) {
+        Job j;
+        j.owned = {i};
+        for (int a = 0; a < 3; ++a) j.lo[a] = j.hi[a] = P.pos[i][a];
+        j.margin = jobs[k].margin * kMarginGrowth;
+        retry.push_back(std::move(j));
+      }
+      std::size_t li = 0;
+      for (std::uint32_t i : r.owned) {
+        if (!std::binary_search(r.failed.begin(), r.failed.end(), i))
+          where_cell[i] = {std::uint32_t(base + k), std::uint32_t(li)};
+        ++li;
+      }
+      if (step > 0) out.n_repaired += r.owned.size() - r.failed.size();
+      r.failed.clear();
+    }
+    jobs = std::move(retry);
+  }
+
+  // Assemble the outputs in particle order.
+  std::uint64_t hash = 0;
+  for (const BlockOut& r : results) hash += r.hash;
+  std::size_t total_faces = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!P.alive[i]) {
+      out.status[i] = kCellEmpty;
+      continue;
+    }
+    const auto [ri, li] = where_cell[i];
+    if (ri == ~0u) throw InternalError(where + ": no cell was computed for particle id " + pid(i));
+    const BlockOut& r = results[ri];
+    out.volume[i] = r.volume[li];
+    out.status[i] = r.status[li];
+    total_faces += r.face_begin[li + 1] - r.face_begin[li];
+  }
+  std::vector<std::uint64_t> face_key;
+  if (P.want_faces) {
+    out.faces.reserve(total_faces);
+    face_key.reserve(total_faces);
+    if (opt.polygons) out.vertex_offset.reserve(total_faces + 1);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (P.alive[i] && P.want_faces) {
+      const auto [ri, li] = where_cell[i];
+      const BlockOut& r = results[ri];
+      for (std::uint32_t f = r.face_begin[li]; f < r.face_begin[li + 1]; ++f) {
+        out.faces.push_back(r.faces[f]);
+        face_key.push_back(r.face_key[f]);
+        if (opt.polygons) {
+          out.vertices.insert(out.vertices.end(), r.verts.begin() + r.vert_begin[f],
+                              r.verts.begin() + r.vert_begin[f + 1]);
+          out.vertex_offset.push_back(std::uint32_t(out.vertices.size()));
+        }
+      }
+    }
+    out.face_offset[i + 1] = std::uint32_t(out.faces.size());
+  }
+  std::vector<BlockOut>().swap(results);
+
+  // Invariants: symmetric neighbours, volume sum = box volume (clipped cells included).
+  if (hash != 0)
+    throw InternalError(where + ": power-cell faces are not symmetric (face hash check failed)");
+  if (P.want_faces) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t f = out.face_offset[i]; f < out.face_offset[i + 1]; ++f) {
+        const Face& fi = out.faces[f];
+        if (fi.neighbour < 0) continue;
+        const std::uint64_t key = face_key[f];
+        const std::size_t j = std::size_t(fi.neighbour);
+        bool found = false;
+        for (std::uint32_t g = out.face_offset[j]; g < out.face_offset[j + 1] && !found; ++g) {
+          if (out.faces[g].neighbour != std::int64_t(i)) continue;
+          const std::uint64_t kj = face_key[g];
+          bool match = true;
+          for (int a = 0; a < 3; ++a) match = match && key_code(kj, a) == -key_code(key, a);
+          if (!match) continue;
+          found = true;
+          const Face& fj = out.faces[g];
+          const double scale = (P.pos[j] - P.pos[i]).squaredNorm();
+          if (std::isfinite(fi.area) && std::isfinite(fj.area) &&
+              std::abs(fi.area - fj.area) > tol::kFaceAreaMismatchRelative *
+                                                std::max(scale, fi.area))
+            throw InternalError(where + ": face between particles " + pid(i) + " and " + pid(j) +
+                                " has different areas from its two sides");
+        }
+        if (!found)
+          throw InternalError(where + ": particle " + pid(i) + " has neighbour " + pid(j) +
+                              " but not the reverse");
+      }
+  }
+  double vsum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (out.status[i] & kCellEmpty) out.volume[i] = 0;
+    vsum += out.volume[i];
+  }
+  const double vbox = s.box.volume();
+  const double vs_err = std::abs(vsum - vbox) / vbox;
+  if (!(vs_err <= tol::kVolumeSumRelative)) {
+    std::ostringstream msg;
+    msg << where << ": cell volumes sum to " << vsum << " but the box volume is " << vbox
+        << " (relative error " << vs_err << ")";
+    throw InternalError(msg.str());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t st = out.status[i];
+    if (st & kCellEmpty) ++out.n_empty;
+    if (st & kCellClipped) ++out.n_clipped;
+    if (st & kCellUnbounded) {
+      ++out.n_unbounded;
+      out.volume[i] = kInf;
+    }
+    if (st & kCellCentreOutside) ++out.n_centre_outside;
+  }
+  out.volume_sum_error = out.n_unbounded ? -1.0 : vs_err;
+  return out;
+}
+
+}  // namespace pack::voronoi

@@ -1,0 +1,10 @@
+# Tessellation tests. voro++ (Debian voro++-dev) is the independent reference.
+find_path(VOROPP_INCLUDE_DIR voro++.hh PATH_SUFFIXES voro++ REQUIRED)
+find_library(VOROPP_LIBRARY NAMES voro++ REQUIRED)
+add_library(pack_voropp_reference STATIC voropp_reference.cpp)
+target_include_directories(pack_voropp_reference PRIVATE ${VOROPP_INCLUDE_DIR}
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pack_voropp_reference PUBLIC pack_core ${VOROPP_LIBRARY})
+
+pack_add_test(test_tessellation_lattices SOURCES test_tessellation_lattices.cpp
+  LIBS pack_voronoi pack_voropp_reference)

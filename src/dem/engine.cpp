@@ -1,0 +1,599 @@
+#include "dem/engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <numeric>
+#include <ostream>
+
+#include "core/errors.h"
+#include "dem/contact_kernels.h"
+
+namespace pack::dem {
+
+namespace k = kernel;
+
+Engine::Engine(const ContactModel& particle_model, const ContactModel& wall_model,
+               const Material& particle, const Material& wall, const EngineSettings& s)
+    : s_(s) {
+  particle.validate("particle material");
+  wall.validate("floor material");
+  if (!(s.dt > 0) || !std::isfinite(s.dt))
+    throw InputError("time step dt must be > 0 s, found " + format_exact(s.dt));
+  if (s.periodic_xy && !(s.box_x > 0 && s.box_y > 0))
+    throw InputError("box side must be > 0 m");
+  if (!(particle.density > 0))
+    throw InputError("particle density must be > 0 kg/m^3, found " + format_exact(particle.density));
+  density_ = particle.density;
+  if (s_.threads < 1) s_.threads = 1;
+  pp_ = particle_model.resolve(particle, particle);
+  pw_ = particle_model.mix(wall_model).resolve(particle, wall);
+}
+
+void Engine::set_external_force(std::size_t i, const Vec3& f) {
+  if (fext_.size() < x_.size()) fext_.resize(x_.size(), Vec3::Zero());
+  fext_[i] = f;
+  has_fext_ = true;
+}
+
+std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, const Vec3& omega,
+                                 bool fixed) {
+  if (!(radius > 0) || !std::isfinite(radius))
+    throw InputError("particle radius must be > 0 m, found " + format_exact(radius));
+  if (!x.allFinite() || !v.allFinite() || !omega.allFinite())
+    throw InputError("particle " + std::to_string(x_.size()) + ": non-finite position or velocity");
+  r_max_ = std::max(r_max_, radius);
+  skin_ = s_.skin > 0 ? s_.skin : 0.1 * r_max_;
+  // The neighbour cutoff must cover the JKR pull-off distance of the largest pair
+  // (STYLE.md 3; lammps PR #4685): delta_C grows with R, so take R = r_max / 2.
+  double dc = 0;
+  if (pp_.adhesive) {
+    const double rr = 0.5 * r_max_;
+    dc = k::jkr_pulloff_distance(k::jkr_zero_load_radius(rr, pp_.work_adhesion, pp_.e_eff), rr);
+  }
+  cutoff_extra_ = dc + skin_;
+  if (s_.periodic_xy && (s_.box_x < 2 * (2 * r_max_ + cutoff_extra_) ||
+                         s_.box_y < 2 * (2 * r_max_ + cutoff_extra_)))
+    throw ModelError("periodic box side " + format_exact(std::min(s_.box_x, s_.box_y)) +
+                     " m is below twice the neighbour cutoff " +
+                     format_exact(2 * r_max_ + cutoff_extra_) + " m");
+  x_.push_back(x);
+  v_.push_back(v);
+  w_.push_back(omega);
+  f_.push_back(Vec3::Zero());
+  t_.push_back(Vec3::Zero());
+  if (has_fext_) fext_.push_back(Vec3::Zero());
+  r_.push_back(radius);
+  // Fixed spheres: infinite mass (inverse 0).
+  const double vol = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  m_.push_back(vol * density_);
+  inv_m_.push_back(fixed ? 0.0 : 1.0 / m_.back());
+  inv_i_.push_back(fixed ? 0.0 : 1.0 / (0.4 * m_.back() * radius * radius));  // I = 2/5 m r^2
+  wall_state_.emplace_back();
+  wall_out_.push_back({Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  rebuild_pending_ = true;
+  forces_valid_ = false;
+  return x_.size() - 1;
+}
+
+Vec3 Engine::min_image(const Vec3& d) const {
+  if (!s_.periodic_xy) return d;
+  Vec3 r = d;
+  r[0] -= s_.box_x * std::nearbyint(r[0] / s_.box_x);
+  r[1] -= s_.box_y * std::nearbyint(r[1] / s_.box_y);
+  return r;
+}
+
+bool Engine::needs_rebuild() const {
+  if (rebuild_pending_) return true;
+  // Half the skin: two particles approaching each other each move at most skin/2.
+  const double lim2 = 0.25 * skin_ * skin_;
+  const std::size_t n = x_.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if ((x_[i] - x_ref_[i]).squaredNorm() > lim2) return true;
+  return false;
+}
+
+void Engine::build_neighbours() {
+  const std::size_t n = x_.size();
+  ++rebuilds_;
+  std::vector<std::uint32_t> new_start(n + 1, 0), new_nbr;
+  new_nbr.reserve(nbr_.size() + 16 * n);
+  const double cell = 2 * r_max_ + cutoff_extra_;
+  double zmin = 0, zmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    zmin = i == 0 ? x_[i][2] : std::min(zmin, x_[i][2]);
+    zmax = i == 0 ? x_[i][2] : std::max(zmax, x_[i][2]);
+  }
+  auto within = [&](std::size_t i, std::size_t j) {
+    const double rc = r_[i] + r_[j] + cutoff_extra_;
+    return min_image(x_[j] - x_[i]).squaredNorm() < rc * rc;
+  };
+  const int nx = s_.periodic_xy ? static_cast<int>(s_.box_x / cell) : 0;
+  const int ny = s_.periodic_xy ? static_cast<int>(s_.box_y / cell) : 0;
+  std::vector<std::uint32_t> row;
+  if (!s_.periodic_xy || nx < 3 || ny < 3 || n < 64) {
+    // Few particles or a box of fewer than 3 cells (the periodic stencil would visit a
+    // cell twice): all pairs.
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (within(i, j)) new_nbr.push_back(static_cast<std::uint32_t>(j));
+      new_start[i + 1] = static_cast<std::uint32_t>(new_nbr.size());
+    }
+  } else {
+    const int nz = std::max(1, static_cast<int>((zmax - zmin) / cell) + 1);
+    const double cx = s_.box_x / nx, cy = s_.box_y / ny;
+    std::vector<std::uint32_t> cell_of(n), cell_start(static_cast<std::size_t>(nx) * ny * nz + 1, 0),
+        order(n);
+    auto wrapi = [](int a, int m) { return ((a % m) + m) % m; };
+    for (std::size_t i = 0; i < n; ++i) {
+      int ix = wrapi(static_cast<int>(std::floor(x_[i][0] / cx)), nx);
+      int iy = wrapi(static_cast<int>(std::floor(x_[i][1] / cy)), ny);
+      int iz = std::clamp(static_cast<int>((x_[i][2] - zmin) / cell), 0, nz - 1);
+      cell_of[i] = static_cast<std::uint32_t>((iz * ny + iy) * nx + ix);
+      ++cell_start[cell_of[i] + 1];
+    }
+    std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      row.clear();
+      const int c = static_cast<int>(cell_of[i]);
+      const int ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = iz + dz;
+        if (z < 0 || z >= nz) continue;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int cc = (z * ny + wrapi(iy + dy, ny)) * nx + wrapi(ix + dx, nx);
+            for (std::uint32_t q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
+              const std::uint32_t j = order[q];
+              if (j > i && within(i, j)) row.push_back(j);
+            }
+          }
+      }
+      // Sorted rows make the list (and so the summation order) independent of the grid.
+      std::sort(row.begin(), row.end());
+      new_nbr.insert(new_nbr.end(), row.begin(), row.end());
+      new_start[i + 1] = static_cast<std::uint32_t>(new_nbr.size());
+    }
+  }
+  // Carry the history of existing entries over (merge of sorted rows). Active contacts are
+  // inside the cutoff, so none is lost.
+  std::vector<PairState> new_state(new_nbr.size());
+  const std::size_t old_rows = row_start_.empty() ? 0 : row_start_.size() - 1;
+  for (std::size_t i = 0; i < old_rows && i < n; ++i) {
+    std::uint32_t a = row_start_[i], ae = row_start_[i + 1];
+    std::uint32_t b = new_start[i], be = new_start[i + 1];
+    while (a < ae && b < be) {
+      if (nbr_[a] < new_nbr[b]) {
+        if (state_[a].active)
+          throw InternalError("neighbour rebuild lost an active contact " + std::to_string(i) +
+                              "-" + std::to_string(nbr_[a]));
+        ++a;
+      } else if (nbr_[a] > new_nbr[b]) {
+        ++b;
+      } else {
+        new_state[b] = state_[a];
+        ++a;
+        ++b;
+      }
+    }
+  }
+  row_start_ = std::move(new_start);
+  nbr_ = std::move(new_nbr);
+  state_ = std::move(new_state);
+  out_.assign(nbr_.size(), PairOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  // Transposed index for the deterministic per-particle sums.
+  col_start_.assign(n + 1, 0);
+  for (std::uint32_t j : nbr_) ++col_start_[j + 1];
+  std::partial_sum(col_start_.begin(), col_start_.end(), col_start_.begin());
+  col_entry_.resize(nbr_.size());
+  std::vector<std::uint32_t> fill(col_start_.begin(), col_start_.end() - 1);
+  for (std::uint32_t e = 0; e < nbr_.size(); ++e) col_entry_[fill[nbr_[e]]++] = e;
+  x_ref_ = x_;
+  rebuild_pending_ = false;
+}
+
+void Engine::form_contact(PairState& st, double ri, double rj, double inv_mi, double inv_mj,
+                          const PairCoefficients& c) const {
+  st = PairState{};
+  st.active = 1;
+  st.r_eff = k::reduced_radius(ri, rj);
+  const double inv = inv_mi + inv_mj;
+  st.m_eff = inv > 0 ? 1.0 / inv : 0.0;  // two fixed spheres: no dynamics, no damping
+  if (c.adhesive) {
+    st.f_c = k::jkr_pulloff_force(st.r_eff, c.work_adhesion);
+    st.a0 = k::jkr_zero_load_radius(st.r_eff, c.work_adhesion, c.e_eff);
+    st.delta_c = k::jkr_pulloff_distance(st.a0, st.r_eff);
+  }
+}
+
+namespace {
+
+/// Rotates a stored spring into the plane normal to n, keeping its length (the frame of
+/// the contact turns with the particles; Luding 2008).
+inline void to_tangent_plane(Vec3& spring, const Vec3& n) {
+  const double len2 = spring.squaredNorm();
+  if (len2 == 0) return;
+  spring -= spring.dot(n) * n;
+  const double l2 = spring.squaredNorm();
+  if (l2 > 0) spring *= std::sqrt(len2 / l2);
+}
+
+struct PairInput {
+  Vec3 n;          // unit normal from i to j
+  double delta;    // overlap (m)
+  Vec3 v_rel;      // v_i - v_j + (l_i w_i + l_j w_j) x n
+  Vec3 w_rel;      // w_i - w_j
+  double l_i, l_j; // lever arms to the contact point (m)
+};
+
+/// The contact law of one pair, composed at compile time: parts switched off cost nothing.
+/// Returns false if the contact broke (state reset). Writes the force on i and torques.
+template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
+inline bool contact_law(const PairInput& in, const PairCoefficients& c, double dt, PairState& st,
+                        Vec3& force_i, Vec3& torque_i, Vec3& torque_j) {
+  double a, f_ne;
+  std::uint32_t flags = 0;
+  if constexpr (kAdh) {
+    // Hysteresis: formed at delta = 0 (caller), broken at delta = -delta_C.
+    if (in.delta < -st.delta_c) {
+      st = PairState{};
+      return false;
+    }
+    a = st.a > 0 ? k::jkr_contact_radius_newton(in.delta, st.a0, st.delta_c, st.a)
+                 : k::jkr_contact_radius(in.delta, st.a0, st.delta_c);
+    f_ne = k::jkr_force(a, st.a0, st.f_c);
+    if (in.delta < 0) flags |= kContactAdhesiveTail;
+  } else {
+    if (in.delta <= 0) {
+      st = PairState{};
+      return false;
+    }
+    a = k::hertz_contact_radius(st.r_eff, in.delta);
+    f_ne = k::hertz_force(a, st.r_eff, c.e_eff);
+  }
+  st.a = a;
+  const double v_n = in.v_rel.dot(in.n);  // d(delta)/dt
+  double eta = 0;
+  if constexpr (kDamp) eta = k::damping_coefficient(c.damping_alpha, st.m_eff, k::normal_stiffness(c.e_eff, a));
+  const double f_n = f_ne + eta * v_n;  // repulsive positive
+  force_i = -f_n * in.n;
+  torque_i.setZero();
+  torque_j.setZero();
+  double f_s_crit = 0, k_t = 0;
+  if constexpr (kSlide) {
+    const Vec3 v_t = in.v_rel - v_n * in.n;
+    to_tangent_plane(st.xi_sliding, in.n);
+    k_t = k::sliding_stiffness(c.g_eff, a);
+    f_s_crit = k::sliding_limit(c.mu_sliding, f_ne, st.f_c);
+    Vec3 f_s;
+    if (k::spring_dashpot_slider(st.xi_sliding, v_t, k_t, eta, f_s_crit, dt, f_s))
+      flags |= kContactSliding;
+    force_i += f_s;
+    const Vec3 nxf = in.n.cross(f_s);
+    torque_i += in.l_i * nxf;
+    torque_j += in.l_j * nxf;
+  }
+  if constexpr (kRoll) {
+    const double k_r = k::rolling_stiffness(st.f_c, a, st.a0);  // N (torque per m)
+    if (k_r > 0) {
+      const Vec3 v_r = -st.r_eff * in.w_rel.cross(in.n);
+      to_tangent_plane(st.xi_rolling, in.n);
+      const double k_lin = k_r / st.r_eff;  // as a force spring on xi (N/m)
+      double eta_r = 0;
+      if constexpr (kDamp) eta_r = c.damping_alpha * std::sqrt(st.m_eff * k_lin);
+      Vec3 f_r;
+      if (k::spring_dashpot_slider(st.xi_rolling, v_r, k_lin, eta_r,
+                                   k::rolling_limit(k_r, c.xi_crit_rolling) / st.r_eff, dt, f_r))
+        flags |= kContactRolling;
+      // M_i = -R n x F_R = k_R n x xi_R for the spring part (energy-consistent with v_R).
+      const Vec3 m = -st.r_eff * in.n.cross(f_r);
+      torque_i += m;
+      torque_j -= m;
+    }
+  }
+  if constexpr (kTwist) {
+    const double k_q = k::twisting_stiffness(k_t, a);
+    if (k_q > 0) {
+      const double w_t = in.w_rel.dot(in.n);
+      double m_t;
+      if (k::spring_dashpot_slider(st.phi_twist, w_t, k_q, 0.5 * eta * a * a,
+                                   k::twisting_limit(a, f_s_crit), dt, m_t))
+        flags |= kContactTwisting;
+      torque_i += m_t * in.n;
+      torque_j -= m_t * in.n;
+    }
+  }
+  st.flags = flags;
+  return true;
+}
+
+}  // namespace
+
+template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
+void Engine::pair_loop() {
+  const std::int64_t n = static_cast<std::int64_t>(x_.size());
+  const double dt = s_.dt;
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
+      const std::uint32_t j = nbr_[e];
+      PairState& st = state_[e];
+      const Vec3 d = min_image(x_[j] - x_[i]);
+      const double r2 = d.squaredNorm();
+      const double sum_r = r_[i] + r_[j];
+      if (!st.active) {
+        if (r2 >= sum_r * sum_r) continue;  // not touching: contacts form at delta = 0
+        form_contact(st, r_[i], r_[j], inv_m_[i], inv_m_[j], pp_);
+      }
+      PairInput in;
+      const double r = std::sqrt(r2);
+      in.n = d / r;
+      in.delta = sum_r - r;
+      in.l_i = r_[i] - 0.5 * in.delta;
+      in.l_j = r_[j] - 0.5 * in.delta;
+      in.w_rel = w_[i] - w_[j];
+      in.v_rel = v_[i] - v_[j] + (in.l_i * w_[i] + in.l_j * w_[j]).cross(in.n);
+      PairOut& o = out_[e];
+      if (!contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pp_, dt, st, o.force, o.torque_i,
+                                                           o.torque_j))
+        continue;
+    }
+  }
+}
+
+template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
+void Engine::wall_loop() {
+  const std::int64_t n = static_cast<std::int64_t>(x_.size());
+  const double dt = s_.dt;
+  const Vec3 nw(0, 0, -1);  // from the particle to the floor
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    PairState& st = wall_state_[i];
+    const double delta = r_[i] - x_[i][2];
+    if (!st.active) {
+      if (delta <= 0) continue;
+      // Sphere on a plane: R = r_i, m_eff = m_i.
+      form_contact(st, r_[i], INFINITY, inv_m_[i], 0.0, pw_);
+    }
+    PairInput in;
+    in.n = nw;
+    in.delta = delta;
+    in.l_i = r_[i] - delta;
+    in.l_j = 0;
+    in.w_rel = w_[i];
+    in.v_rel = v_[i] + (in.l_i * w_[i]).cross(nw);
+    PairOut& o = wall_out_[i];
+    contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pw_, dt, st, o.force, o.torque_i,
+                                                    o.torque_j);
+  }
+}
+
+namespace {
+// Dispatch on the five switches once per step: the composed law is a compile-time choice.
+template <class F>
+void dispatch(const PairCoefficients& c, F&& f) {
+  const int mask = (c.adhesive ? 1 : 0) | (c.damping ? 2 : 0) | (c.sliding ? 4 : 0) |
+                   (c.rolling ? 8 : 0) | (c.twisting ? 16 : 0);
+  switch (mask) {
+#define PACK_CASE(m) \
+  case m: f.template operator()<(m & 1) != 0, (m & 2) != 0, (m & 4) != 0, (m & 8) != 0, (m & 16) != 0>(); break;
+    PACK_CASE(0) PACK_CASE(1) PACK_CASE(2) PACK_CASE(3) PACK_CASE(4) PACK_CASE(5) PACK_CASE(6)
+    PACK_CASE(7) PACK_CASE(9) PACK_CASE(11) PACK_CASE(13) PACK_CASE(15) PACK_CASE(20)
+    PACK_CASE(21) PACK_CASE(22) PACK_CASE(23) PACK_CASE(29) PACK_CASE(31)
+#undef PACK_CASE
+    default:
+      throw InternalError("unsupported contact-part combination mask " + std::to_string(mask));
+  }
+}
+}  // namespace
+
+void Engine::compute_forces() {
+  if (needs_rebuild()) build_neighbours();
+  dispatch(pp_, [this]<bool A, bool D, bool S, bool R, bool T>() { pair_loop<A, D, S, R, T>(); });
+  if (s_.floor)
+    dispatch(pw_, [this]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(); });
+  const std::int64_t n = static_cast<std::int64_t>(x_.size());
+  const Vec3 g = s_.gravity;
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    // Fixed order: own row, then the column, then the floor, then body forces.
+    for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e)
+      if (state_[e].active) {
+        f += out_[e].force;
+        t += out_[e].torque_i;
+      }
+    for (std::uint32_t q = col_start_[i]; q < col_start_[i + 1]; ++q) {
+      const std::uint32_t e = col_entry_[q];
+      if (state_[e].active) {
+        f -= out_[e].force;
+        t += out_[e].torque_j;
+      }
+    }
+    if (s_.floor && wall_state_[i].active) {
+      f += wall_out_[i].force;
+      t += wall_out_[i].torque_i;
+    }
+    f += m_[i] * g;
+    if (has_fext_) f += fext_[i];
+    f_[i] = f;
+    t_[i] = t;
+  }
+  forces_valid_ = true;
+}
+
+void Engine::step() {
+  if (!forces_valid_) compute_forces();
+  const std::int64_t n = static_cast<std::int64_t>(x_.size());
+  const double dt = s_.dt, h = 0.5 * dt;
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    v_[i] += h * inv_m_[i] * f_[i];
+    w_[i] += h * inv_i_[i] * t_[i];
+    x_[i] += dt * v_[i];
+    if (s_.periodic_xy) {  // wrap into [0, L) along x and y
+      x_[i][0] -= s_.box_x * std::floor(x_[i][0] / s_.box_x);
+      x_[i][1] -= s_.box_y * std::floor(x_[i][1] / s_.box_y);
+      if (x_[i][0] >= s_.box_x) x_[i][0] -= s_.box_x;  // floor() round-off at the edge
+      if (x_[i][1] >= s_.box_y) x_[i][1] -= s_.box_y;
+    }
+  }
+  compute_forces();
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    v_[i] += h * inv_m_[i] * f_[i];
+    w_[i] += h * inv_i_[i] * t_[i];
+  }
+  time_ += dt;
+  ++step_;
+}
+
+void Engine::check_finite() const {
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    if (!x_[i].allFinite() || !v_[i].allFinite() || !w_[i].allFinite())
+      throw NumericalError("particle " + std::to_string(i) + " has a non-finite position or "
+                           "velocity at step " + std::to_string(step_) +
+                           " (time step too large?)");
+}
+
+EnergyReport Engine::energy() const {
+  EnergyReport e;
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    if (inv_m_[i] == 0) continue;
+    e.kinetic_translation += 0.5 * m_[i] * v_[i].squaredNorm();
+    e.kinetic_rotation += 0.5 * (0.4 * m_[i] * r_[i] * r_[i]) * w_[i].squaredNorm();
+    e.max_speed = std::max(e.max_speed, v_[i].norm());
+    e.max_surface_speed = std::max(e.max_surface_speed, w_[i].norm() * r_[i]);
+  }
+  return e;
+}
+
+std::vector<Contact> Engine::contacts() const {
+  std::vector<Contact> out;
+  auto fill = [&](std::size_t i, std::int64_t j, const Vec3& n, double delta, double l_i,
+                  const PairState& st, const PairOut& o) {
+    Contact c;
+    c.i = static_cast<std::int64_t>(i);
+    c.j = j;
+    c.overlap = delta;
+    c.contact_radius = st.a;
+    c.flags = st.flags;
+    c.normal_force = o.force.dot(n) * n;
+    c.tangential_force = o.force - c.normal_force;
+    c.twisting_torque = o.torque_i.dot(n) * n;
+    c.rolling_torque = o.torque_i - c.twisting_torque - l_i * n.cross(c.tangential_force);
+    out.push_back(c);
+  };
+  if (!forces_valid_) return out;
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
+      if (!state_[e].active) continue;
+      const std::uint32_t j = nbr_[e];
+      const Vec3 d = min_image(x_[j] - x_[i]);
+      const double r = d.norm(), delta = r_[i] + r_[j] - r;
+      fill(i, j, d / r, delta, r_[i] - 0.5 * delta, state_[e], out_[e]);
+    }
+    if (s_.floor && wall_state_[i].active) {
+      const double delta = r_[i] - x_[i][2];
+      fill(i, kWallIndex, Vec3(0, 0, -1), delta, r_[i] - delta, wall_state_[i], wall_out_[i]);
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- checkpoints
+namespace {
+constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '1'};
+template <class T>
+void put(std::ostream& o, const T& v) {
+  o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::ostream& o, const std::vector<T>& v) {
+  const std::uint64_t n = v.size();
+  put(o, n);
+  if (n) o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+}
+template <class T>
+void get(std::istream& in, T& v, const std::string& where) {
+  in.read(reinterpret_cast<char*>(&v), sizeof(T));
+  if (!in) throw InputError(where + ": checkpoint truncated");
+}
+template <class T>
+void get_vec(std::istream& in, std::vector<T>& v, const std::string& where) {
+  std::uint64_t n = 0;
+  get(in, n, where);
+  if (n > (1ull << 34)) throw InputError(where + ": checkpoint corrupt (array size)");
+  v.resize(n);
+  if (n) in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+  if (!in) throw InputError(where + ": checkpoint truncated");
+}
+}  // namespace
+
+void Engine::save(std::ostream& o) const {
+  o.write(kMagic, 8);
+  put(o, s_.dt);
+  put(o, s_.box_x);
+  put(o, s_.box_y);
+  put(o, time_);
+  put(o, step_);
+  put(o, rebuilds_);
+  put(o, r_max_);
+  put(o, skin_);
+  put(o, cutoff_extra_);
+  const std::uint8_t flags = (rebuild_pending_ ? 1 : 0) | (forces_valid_ ? 2 : 0) | (has_fext_ ? 4 : 0);
+  put(o, flags);
+  put_vec(o, x_); put_vec(o, v_); put_vec(o, w_); put_vec(o, f_); put_vec(o, t_);
+  put_vec(o, fext_); put_vec(o, r_); put_vec(o, m_); put_vec(o, inv_m_); put_vec(o, inv_i_);
+  put_vec(o, row_start_); put_vec(o, nbr_); put_vec(o, state_); put_vec(o, out_);
+  put_vec(o, col_start_); put_vec(o, col_entry_); put_vec(o, wall_state_);
+  put_vec(o, wall_out_); put_vec(o, x_ref_);
+}
+
+void Engine::load(std::istream& in, const std::string& where) {
+  char magic[8];
+  in.read(magic, 8);
+  if (!in || std::memcmp(magic, kMagic, 8) != 0)
+    throw InputError(where + ": not a dem-pack checkpoint (bad magic)");
+  double dt, bx, by;
+  get(in, dt, where);
+  get(in, bx, where);
+  get(in, by, where);
+  if (dt != s_.dt || bx != s_.box_x || by != s_.box_y)
+    throw InputError(where + ": checkpoint was made with dt/box " + format_exact(dt) + "/" +
+                     format_exact(bx) + " but the run has " + format_exact(s_.dt) + "/" +
+                     format_exact(s_.box_x));
+  get(in, time_, where);
+  get(in, step_, where);
+  get(in, rebuilds_, where);
+  get(in, r_max_, where);
+  get(in, skin_, where);
+  get(in, cutoff_extra_, where);
+  std::uint8_t flags;
+  get(in, flags, where);
+  rebuild_pending_ = flags & 1;
+  forces_valid_ = flags & 2;
+  has_fext_ = flags & 4;
+  get_vec(in, x_, where); get_vec(in, v_, where); get_vec(in, w_, where);
+  get_vec(in, f_, where); get_vec(in, t_, where); get_vec(in, fext_, where);
+  get_vec(in, r_, where); get_vec(in, m_, where); get_vec(in, inv_m_, where);
+  get_vec(in, inv_i_, where); get_vec(in, row_start_, where); get_vec(in, nbr_, where);
+  get_vec(in, state_, where); get_vec(in, out_, where); get_vec(in, col_start_, where);
+  get_vec(in, col_entry_, where); get_vec(in, wall_state_, where);
+  get_vec(in, wall_out_, where); get_vec(in, x_ref_, where);
+  const std::size_t n = x_.size();
+  if (v_.size() != n || r_.size() != n || wall_state_.size() != n ||
+      (!row_start_.empty() && row_start_.size() != n + 1) || state_.size() != nbr_.size())
+    throw InputError(where + ": checkpoint corrupt (inconsistent array sizes)");
+}
+
+}  // namespace pack::dem

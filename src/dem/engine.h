@@ -1,0 +1,141 @@
+// The DEM engine: particles, neighbour list (cell grid + Verlet skin), velocity-Verlet
+// integration of translation and rotation, the pair loop of the contact model, gravity,
+// periodic x and y, and an optional adhesive frictional floor at z = 0.
+// Deterministic: the result of every step is bit-identical for any thread count, because
+// each pair is computed by one thread into its own slot and the per-particle sums run in
+// a fixed order (CSR row, then the transposed column, each in list order).
+#pragma once
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+#include "core/snapshot.h"
+#include "core/vec3.h"
+#include "dem/contact_model.h"
+
+namespace pack::dem {
+
+/// Settings of the engine (SI units).
+struct EngineSettings {
+  double box_x = 1e-4;             // periodic length along x (m)
+  double box_y = 1e-4;             // periodic length along y (m)
+  bool periodic_xy = true;         // false: x and y are unbounded (two-body tests)
+  bool floor = true;               // adhesive frictional floor at z = 0
+  Vec3 gravity{0, 0, -9.81};       // (m/s^2)
+  double dt = 1e-9;                // time step (s)
+  double skin = 0;                 // Verlet skin (m); 0: 0.1 x the largest radius
+  int threads = 1;                 // OpenMP threads for the pair loop (results identical)
+};
+
+/// Per-contact history (one per neighbour-list entry and one per particle for the floor).
+struct PairState {
+  Vec3 xi_sliding = Vec3::Zero();  // tangential spring displacement (m)
+  Vec3 xi_rolling = Vec3::Zero();  // rolling displacement (m)
+  double phi_twist = 0;            // twisting angle (rad)
+  double a = 0;                    // contact radius of the last step (m), warm start
+  double r_eff = 0, m_eff = 0;     // cached at formation: R (m), m_eff (kg)
+  double a0 = 0, f_c = 0, delta_c = 0;  // cached JKR a0 (m), F_C (N), delta_C (m)
+  std::uint32_t flags = 0;         // ContactFlag bits of the last step
+  std::uint8_t active = 0;         // 1 while the contact exists (hysteresis kept here)
+};
+
+/// Diagnostics of the state (read-only).
+struct EnergyReport {
+  double kinetic_translation = 0;  // J
+  double kinetic_rotation = 0;     // J
+  double max_speed = 0;            // max |v| (m/s)
+  double max_surface_speed = 0;    // max |omega| r (m/s)
+};
+
+class Engine {
+ public:
+  /// `particle_model` acts between particles, `wall_model` is mixed with it for the floor.
+  /// Throws ModelError for a box too small for the cutoff (checked in add_particle).
+  Engine(const ContactModel& particle_model, const ContactModel& wall_model,
+         const Material& particle, const Material& wall, const EngineSettings& settings);
+
+  /// Adds a sphere; `fixed` spheres never move (infinite mass). Returns its index.
+  /// Throws InputError for a non-positive radius or non-finite values.
+  std::size_t add_particle(const Vec3& x, const Vec3& v, double radius,
+                           const Vec3& omega = Vec3::Zero(), bool fixed = false);
+  /// One velocity-Verlet step (half kick, drift, forces, half kick).
+  void step();
+  /// Throws NumericalError naming the particle if any position/velocity is not finite.
+  void check_finite() const;
+
+  std::size_t size() const { return x_.size(); }
+  double time() const { return time_; }
+  std::int64_t steps() const { return step_; }
+  const EngineSettings& settings() const { return s_; }
+  void set_gravity(const Vec3& g) { s_.gravity = g; }
+  void set_threads(int t) { s_.threads = t < 1 ? 1 : t; }
+  const PairCoefficients& particle_coefficients() const { return pp_; }
+  const PairCoefficients& wall_coefficients() const { return pw_; }
+
+  const std::vector<Vec3>& positions() const { return x_; }
+  const std::vector<Vec3>& velocities() const { return v_; }
+  const std::vector<Vec3>& angular_velocities() const { return w_; }
+  const std::vector<Vec3>& forces() const { return f_; }
+  const std::vector<Vec3>& torques() const { return t_; }
+  const std::vector<double>& radii() const { return r_; }
+  double mass(std::size_t i) const { return m_[i]; }
+  void set_velocity(std::size_t i, const Vec3& v) { v_[i] = v; }
+  void set_angular_velocity(std::size_t i, const Vec3& w) { w_[i] = w; }
+  /// External force added to particle i every step (N), e.g. a pull in a test.
+  void set_external_force(std::size_t i, const Vec3& f);
+
+  EnergyReport energy() const;
+  /// The current contact list (forces and torques on i), recomputed from the stored
+  /// history without changing it (STYLE.md 3: diagnostics never update history).
+  std::vector<Contact> contacts() const;
+  /// Number of neighbour-list rebuilds so far (for benchmarks).
+  std::int64_t rebuilds() const { return rebuilds_; }
+
+  /// Binary checkpoint of the complete state; load() restores it so that the continued
+  /// run is bit-identical. load() throws InputError on a bad or mismatched file.
+  void save(std::ostream& out) const;
+  void load(std::istream& in, const std::string& where);
+
+ private:
+  struct PairOut {
+    Vec3 force;     // on i (j gets -force)
+    Vec3 torque_i;  // on i
+    Vec3 torque_j;  // on j
+  };
+  void build_neighbours();
+  bool needs_rebuild() const;
+  void compute_forces();
+  template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
+  void pair_loop();
+  template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
+  void wall_loop();
+  Vec3 min_image(const Vec3& d) const;
+  void form_contact(PairState& st, double ri, double rj, double inv_mi, double inv_mj,
+                    const PairCoefficients& c) const;
+
+  EngineSettings s_;
+  PairCoefficients pp_, pw_;
+  double cutoff_extra_ = 0;  // largest delta_C + skin beyond r_i + r_j (m)
+  double skin_ = 0;
+  double r_max_ = 0;
+  double density_ = 0;  // rho_p of the particles (kg/m^3)
+
+  std::vector<Vec3> x_, v_, w_, f_, t_, fext_;
+  std::vector<double> r_, m_, inv_m_, inv_i_;
+  // Neighbour list (CSR over i, entries j > i in increasing order).
+  std::vector<std::uint32_t> row_start_, nbr_;
+  std::vector<PairState> state_;
+  std::vector<PairOut> out_;
+  std::vector<std::uint32_t> col_start_, col_entry_;  // transposed: entries with j == col
+  std::vector<PairState> wall_state_;
+  std::vector<PairOut> wall_out_;
+  std::vector<Vec3> x_ref_;  // positions at the last rebuild
+  bool rebuild_pending_ = true;
+  bool forces_valid_ = false;
+  bool has_fext_ = false;
+  double time_ = 0;
+  std::int64_t step_ = 0;
+  std::int64_t rebuilds_ = 0;
+};
+
+}  // namespace pack::dem

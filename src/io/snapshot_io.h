@@ -12,6 +12,12 @@
 
 namespace pack::io {
 
+/// A named per-particle column to write beside the standard ones (e.g. "volume").
+struct ExtraColumn {
+  std::string name;
+  std::vector<double> values;  // one per particle
+};
+
 /// Which frame(s) of a multi-frame file to read. Default: the last one.
 struct FrameSelection {
   std::optional<long> index;     // 0-based frame index; negative counts from the end (-1 = last)
@@ -31,6 +37,12 @@ FileFormat detect_format(const std::string& path);
 std::vector<Snapshot> read_snapshots(const std::string& path, const FrameSelection& sel = {});
 /// The one selected frame (sel.all must be false).
 Snapshot read_snapshot(const std::string& path, const FrameSelection& sel = {});
+/// Like read_snapshot(), and also returns the per-particle columns that are not standard
+/// ones (dump columns such as "c_vor[1]"; H5MD /particles/all/<name>/value arrays).
+Snapshot read_snapshot_with_extras(const std::string& path, std::vector<ExtraColumn>& extra,
+                                   const FrameSelection& sel = {});
+/// Timesteps of every frame in a dump or H5MD file, in file order (dumps: header scan only).
+std::vector<std::int64_t> list_timesteps(const std::string& path);
 
 /// Streaming reader of LAMMPS text dumps: one frame in memory at a time, so a frame of
 /// 1e6 atoms never needs the whole file. Columns are found by name (id type x y z |
@@ -47,15 +59,18 @@ class LammpsDumpReader {
   /// Skips the next frame without parsing atom lines; returns its timestep, or nullopt at EOF.
   std::optional<std::int64_t> skip();
 
+  /// When set, next() also keeps every numeric column that is not a standard one
+  /// (e.g. "c_vor[1]", "volume") in extra_columns(). Off by default (they are skipped).
+  void keep_extra_columns(bool keep);
+  /// The extra columns of the frame last read by next() (empty unless keep_extra_columns).
+  const std::vector<ExtraColumn>& extra_columns() const;
+  /// Frames consumed so far by next() and skip() together.
+  std::size_t frames_done() const;
+  const std::string& path() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-};
-
-/// A named per-particle column to write beside the standard ones (e.g. "volume").
-struct ExtraColumn {
-  std::string name;
-  std::vector<double> values;  // one per particle
 };
 
 /// Writes `s` as a LAMMPS text dump (ITEM: TIMESTEP ... ITEM: ATOMS id type x y z radius
@@ -71,5 +86,30 @@ void write_lammps_contacts(const std::string& path, const Snapshot& s, bool over
 /// per-particle arrays under /particles/all/<name>/value. Atomic (temp + rename).
 void write_h5md(const std::string& path, const Snapshot& s,
                 const std::vector<ExtraColumn>& extra = {}, bool overwrite = false);
+
+/// Multi-frame H5MD writer: one file, frames appended as rows T of every time-dependent
+/// element (position value [T][N][3], ...). All frames must have the same particle count,
+/// ids, box, optional arrays and extra-column names. Metadata (/parameters) is taken
+/// from the first frame; the contacts of frame K (if it has a contact list) go to
+/// /contacts/frame_K. The file is written under a temporary name and renamed into
+/// place by close(); without close() (e.g. on an exception) nothing appears.
+class H5mdTrajectoryWriter {
+ public:
+  /// Throws OutputError if `path` exists and !overwrite or its directory is missing.
+  explicit H5mdTrajectoryWriter(const std::string& path, bool overwrite = false);
+  ~H5mdTrajectoryWriter();
+  H5mdTrajectoryWriter(const H5mdTrajectoryWriter&) = delete;
+  H5mdTrajectoryWriter& operator=(const H5mdTrajectoryWriter&) = delete;
+  /// Appends one frame. Throws InputError if it does not match the first frame.
+  void append(const Snapshot& s, const std::vector<ExtraColumn>& extra = {});
+  /// Number of frames appended so far.
+  std::size_t frames() const;
+  /// Flushes, closes and renames the file into place. Throws OutputError.
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace pack::io

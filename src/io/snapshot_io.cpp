@@ -1,0 +1,141 @@
+// Format detection and frame selection shared by the dump and H5MD readers.
+#include <cstdio>
+#include <cstring>
+
+#include "core/errors.h"
+#include "io/detail.h"
+#include "io/snapshot_io.h"
+
+namespace pack::io {
+
+FileFormat detect_format(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw MissingInputError(path + ": cannot open for reading: " + std::strerror(errno));
+  unsigned char b[8] = {0};
+  const std::size_t n = std::fread(b, 1, sizeof b, f);
+  std::fclose(f);
+  // HDF5 superblock signature at offset 0 (files we and LAMMPS write have no user block).
+  static const unsigned char kHdf5[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  if (n == 8 && std::memcmp(b, kHdf5, 8) == 0) return FileFormat::H5md;
+  if (n >= 2 && b[0] == 0x1f && b[1] == 0x8b) return FileFormat::LammpsDumpGzip;
+  if (n >= 5 && std::memcmp(b, "ITEM:", 5) == 0) return FileFormat::LammpsDump;
+  return FileFormat::Unknown;
+}
+
+namespace {
+std::vector<Snapshot> read_any(const std::string& path, const FrameSelection& sel,
+                               std::vector<std::vector<ExtraColumn>>* extras) {
+  switch (detect_format(path)) {
+    case FileFormat::H5md:
+      return detail::read_h5md_frames(path, sel, extras);
+    case FileFormat::LammpsDump:
+    case FileFormat::LammpsDumpGzip:
+      return detail::read_dump_frames(path, sel, extras);
+    case FileFormat::Unknown:
+      break;
+  }
+  // The dump reader produces the precise "not a LAMMPS text dump" message with the line.
+  return detail::read_dump_frames(path, sel, extras);
+}
+}  // namespace
+
+std::vector<Snapshot> read_snapshots(const std::string& path, const FrameSelection& sel) {
+  return read_any(path, sel, nullptr);
+}
+
+Snapshot read_snapshot(const std::string& path, const FrameSelection& sel) {
+  if (sel.all) throw InputError(path + ": a single frame was requested together with 'all frames'");
+  std::vector<Snapshot> v = read_any(path, sel, nullptr);
+  if (v.size() != 1)
+    throw InternalError(path + ": frame selection returned " + std::to_string(v.size()) +
+                        " frames, expected 1");
+  return std::move(v.front());
+}
+
+Snapshot read_snapshot_with_extras(const std::string& path, std::vector<ExtraColumn>& extra,
+                                   const FrameSelection& sel) {
+  if (sel.all) throw InputError(path + ": a single frame was requested together with 'all frames'");
+  std::vector<std::vector<ExtraColumn>> ex;
+  std::vector<Snapshot> v = read_any(path, sel, &ex);
+  if (v.size() != 1 || ex.size() != 1)
+    throw InternalError(path + ": frame selection returned " + std::to_string(v.size()) +
+                        " frames, expected 1");
+  extra = std::move(ex.front());
+  return std::move(v.front());
+}
+
+std::vector<std::int64_t> list_timesteps(const std::string& path) {
+  if (detect_format(path) == FileFormat::H5md) return detail::h5md_timesteps(path);
+  return detail::dump_timesteps(path);
+}
+
+namespace detail {
+
+std::string describe_timesteps(const std::vector<std::int64_t>& steps) {
+  if (steps.empty()) return "none: the file has no frames";
+  std::string s;
+  auto add = [&](std::size_t k) {
+    if (!s.empty()) s += ", ";
+    s += std::to_string(steps[k]);
+  };
+  if (steps.size() <= 10) {
+    for (std::size_t k = 0; k < steps.size(); ++k) add(k);
+  } else {
+    for (std::size_t k = 0; k < 4; ++k) add(k);
+    s += ", ...";
+    for (std::size_t k = steps.size() - 3; k < steps.size(); ++k) add(k);
+  }
+  return s + " (" + std::to_string(steps.size()) + (steps.size() == 1 ? " frame)" : " frames)");
+}
+
+std::vector<std::size_t> resolve_selection(const std::string& path, const FrameSelection& sel,
+                                           const std::vector<std::int64_t>& steps) {
+  const int chosen = int(sel.all) + int(sel.index.has_value()) + int(sel.timestep.has_value());
+  if (chosen > 1)
+    throw InputError(path + ": choose frames by index, by timestep or 'all', not several at once");
+  const std::size_t n = steps.size();
+  if (n == 0) throw InputError(path + ": the file contains no frames");
+  std::vector<std::size_t> out;
+  if (sel.all) {
+    for (std::size_t k = 0; k < n; ++k) out.push_back(k);
+  } else if (sel.timestep) {
+    for (std::size_t k = 0; k < n; ++k)
+      if (steps[k] == *sel.timestep) {
+        out.push_back(k);
+        break;  // a restarted run can repeat a timestep: take the first
+      }
+    if (out.empty())
+      throw InputError(path + ": no frame with timestep " + std::to_string(*sel.timestep) +
+                       "; timesteps present: " + describe_timesteps(steps));
+  } else {
+    const long idx = sel.index.value_or(-1);
+    const long k = idx < 0 ? static_cast<long>(n) + idx : idx;
+    if (k < 0 || k >= static_cast<long>(n))
+      throw InputError(path + ": frame index " + std::to_string(idx) + " out of range: the file has " +
+                       std::to_string(n) + (n == 1 ? " frame" : " frames") + " (valid indices 0.." +
+                       std::to_string(n - 1) + " or -1..-" + std::to_string(n) +
+                       "); timesteps present: " + describe_timesteps(steps));
+    out.push_back(static_cast<std::size_t>(k));
+  }
+  return out;
+}
+
+std::string quote_found(std::string_view s) {
+  std::string out = "'";
+  const std::size_t kMax = 60;
+  for (std::size_t k = 0; k < s.size() && k < kMax; ++k) {
+    const unsigned char c = static_cast<unsigned char>(s[k]);
+    if (c >= 32 && c < 127) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  if (s.size() > kMax) out += "...";
+  return out + "'";
+}
+
+}  // namespace detail
+}  // namespace pack::io

@@ -1,0 +1,9 @@
+# pack_io tests: dump reader (known answers, frame selection, gzip, streaming, every bad
+# input with its message), dump/contact writers (round trips), H5MD (layout, bit-exact
+# round trip, trajectories, missing datasets).
+pack_add_test(test_io
+  SOURCES test_dump_reader.cpp
+  LIBS pack_io ZLIB::ZLIB)
+# The H5MD layout test opens files with the HDF5 C API directly.
+target_include_directories(test_io PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_io PRIVATE ${HDF5_C_LIBRARIES})

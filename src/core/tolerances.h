@@ -28,3 +28,23 @@ inline constexpr double kMaxRadiusRatio = 1e6;
 inline constexpr double kJkrInversionRelative = 1e-12;
 
 }  // namespace pack::tol
+
+namespace pack::tol {
+
+/// fit-eos: two rows are the same state point (and are averaged) when Ad and mu_f agree to
+/// this relative tolerance; results CSVs print ~6-17 digits and Ad may be recomputed from
+/// w, r_p, rho_p, U0, so exact equality would split repeats by round-off.
+inline constexpr double kSameStatePointRelative = 1e-6;
+
+/// fit-eos: Ceres stopping tolerances. The NIST StRD certified values (Misra1a) need about
+/// 10 correct digits in the parameters, so relative cost and step changes must reach
+/// well below 1e-10.
+inline constexpr double kFitFunctionTolerance = 1e-15;
+inline constexpr double kFitParameterTolerance = 1e-14;
+inline constexpr double kFitGradientTolerance = 1e-16;
+
+/// fit-eos: smallest reciprocal condition number of J^T J for which a covariance (and so
+/// standard errors) is reported; below it parameters are not identifiable from the data.
+inline constexpr double kFitMinReciprocalCondition = 1e-14;
+
+}  // namespace pack::tol

@@ -1,0 +1,651 @@
+#include "voronoi/free_volume.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <mutex>
+#include <thread>
+
+#include <Eigen/Geometry>
+
+#include "core/errors.h"
+#include "core/tolerances.h"
+
+namespace pack::voronoi {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kFourPi = 4 * std::numbers::pi;
+
+// 1 - h / sqrt(h^2 + R^2) without cancellation for R << h (solid-angle fraction of a
+// cone of half-angle atan(R/h) divided by 2 pi).
+double cap_fraction(double h, double R) {
+  const double s = std::sqrt(h * h + R * R);
+  return R * R / (s * (s + h));
+}
+
+// Gauss-Legendre nodes/weights on [-1, 1] (Golub-Welsch free: Newton on P_n).
+struct Gauss {
+  std::vector<double> x, w;
+  explicit Gauss(int n) : x(n), w(n) {
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(kPi * (i + 0.75) / (n + 0.5));
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int k = 2; k <= n; ++k) {
+          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        const double dp = n * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) {
+          x[i] = z;
+          w[i] = 2 / ((1 - z * z) * dp * dp);
+          break;
+        }
+        x[i] = z;
+        w[i] = 2 / ((1 - z * z) * dp * dp);
+      }
+    }
+  }
+};
+
+const Gauss& gauss32() {
+  static const Gauss g(32);
+  return g;
+}
+const Gauss& gauss20() {
+  static const Gauss g(20);
+  return g;
+}
+
+// Orthonormal e1, e2 with e1 x e2 = n.
+void plane_basis(const Vec3& n, Vec3& e1, Vec3& e2) {
+  const Vec3 a = std::abs(n[0]) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+  e1 = (a - a.dot(n) * n).normalized();
+  e2 = n.cross(e1);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ FaceSolidAngle
+
+FaceSolidAngle::FaceSolidAngle(const Vec3* v, std::size_t n, const Vec3& normal, double h) : h_(h) {
+  if (!(h > 0)) throw InternalError("FaceSolidAngle: plane distance must be > 0");
+  Vec3 e1, e2;
+  plane_basis(normal, e1, e2);
+  const Vec3 F = h * normal;
+  std::vector<std::array<double, 2>> p(n);
+  double r2max = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const Vec3 w = v[q] - F;
+    p[q] = {w.dot(e1), w.dot(e2)};
+    r2max = std::max(r2max, p[q][0] * p[q][0] + p[q][1] * p[q][1]);
+  }
+  l_max_ = std::sqrt(h * h + r2max);
+  double winding = 0;              // signed polar angle swept around F (2 pi inside)
+  double dmin2 = INFINITY;         // squared distance from F to the polygon boundary
+  for (std::size_t q = 0; q < n; ++q) {
+    std::array<double, 2> a = p[q], b = p[(q + 1) % n];
+    // Distance from F to the segment ab (for l_min when F is outside the polygon).
+    {
+      const double ex = b[0] - a[0], ey = b[1] - a[1];
+      const double len2 = ex * ex + ey * ey;
+      double t = len2 > 0 ? -(a[0] * ex + a[1] * ey) / len2 : 0;
+      t = std::clamp(t, 0.0, 1.0);
+      const double cx = a[0] + t * ex, cy = a[1] + t * ey;
+      dmin2 = std::min(dmin2, cx * cx + cy * cy);
+    }
+    double cross = a[0] * b[1] - a[1] * b[0];
+    const double ra = std::hypot(a[0], a[1]), rb = std::hypot(b[0], b[1]);
+    if (std::abs(cross) <= tol::kFanDegenerateRelative * ra * rb) continue;
+    Edge e;
+    e.sign = 1;
+    if (cross < 0) {
+      std::swap(a, b);
+      cross = -cross;
+      e.sign = -1;
+    }
+    const double ex = b[0] - a[0], ey = b[1] - a[1];
+    const double len = std::hypot(ex, ey);
+    const double tx = ex / len, ty = ey / len;
+    e.d = cross / len;  // F to the line ab
+    // Polar angle measured from the perpendicular foot, positive towards t.
+    e.phi_a = std::atan2(a[0] * tx + a[1] * ty, e.d);
+    e.phi_b = std::atan2(b[0] * tx + b[1] * ty, e.d);
+    e.ra = std::hypot(a[0], a[1]);
+    e.rb = std::hypot(b[0], b[1]);
+    const double k = h / std::sqrt(h * h + e.d * e.d);
+    e.asin_a = std::asin(k * std::sin(e.phi_a));
+    e.asin_b = std::asin(k * std::sin(e.phi_b));
+    // Whole triangle (R -> infinity), PHYSICS.md: dphi - [arcsin(h sin phi / sqrt(h^2+d^2))].
+    e.full = (e.phi_b - e.phi_a) - (e.asin_b - e.asin_a);
+    total_ += e.sign * e.full;
+    winding += e.sign * (e.phi_b - e.phi_a);
+    edges_.push_back(e);
+  }
+  // Polygon orientation may be either way: normalise to a positive solid angle.
+  if (total_ < 0) {
+    for (Edge& e : edges_) e.sign = -e.sign;
+    total_ = -total_;
+    winding = -winding;
+  }
+  const bool foot_inside = winding > kPi;
+  l_min_ = foot_inside ? h : std::sqrt(h * h + dmin2);
+}
+
+double FaceSolidAngle::within(double R) const {
+  if (!(R > 0)) return 0;
+  const double cap = std::isinf(R) ? 1.0 : cap_fraction(h_, R);
+  double sum = 0;
+  for (const Edge& e : edges_) {
+    double c;
+    if (R >= std::max(e.ra, e.rb)) {
+      c = e.full;  // triangle entirely inside the disk
+    } else if (R <= e.d) {
+      c = (e.phi_b - e.phi_a) * cap;  // disk entirely inside the edge's half-plane
+    } else {
+      // Edge line meets the circle at phi = +-acos(d/R): edge-bounded inside, arc outside.
+      const double ps = std::acos(e.d / R);
+      const double lo = std::max(e.phi_a, -ps), hi = std::min(e.phi_b, ps);
+      if (lo < hi) {
+        const double k = h_ / std::sqrt(h_ * h_ + e.d * e.d);
+        const double as_lo = lo == e.phi_a ? e.asin_a : std::asin(k * std::sin(lo));
+        const double as_hi = hi == e.phi_b ? e.asin_b : std::asin(k * std::sin(hi));
+        c = (hi - lo) - (as_hi - as_lo) + ((e.phi_b - e.phi_a) - (hi - lo)) * cap;
+      } else {
+        c = (e.phi_b - e.phi_a) * cap;
+      }
+    }
+    sum += e.sign * c;
+  }
+  return sum;
+}
+
+double FaceSolidAngle::within_rate(double R) const {
+  if (!(R > 0) || std::isinf(R)) return 0;
+  double arc = 0;  // signed polar measure of the circle rho = R inside the polygon
+  for (const Edge& e : edges_) {
+    double m;
+    if (R >= std::max(e.ra, e.rb)) {
+      m = 0;
+    } else if (R <= e.d) {
+      m = e.phi_b - e.phi_a;
+    } else {
+      const double ps = std::acos(e.d / R);
+      const double lo = std::max(e.phi_a, -ps), hi = std::min(e.phi_b, ps);
+      m = (e.phi_b - e.phi_a) - std::max(0.0, hi - lo);
+    }
+    arc += e.sign * m;
+  }
+  const double s2 = h_ * h_ + R * R;
+  // d/dR of dphi (1 - h / sqrt(h^2 + R^2)) = dphi h R / (h^2 + R^2)^(3/2).
+  return arc * h_ * R / (s2 * std::sqrt(s2));
+}
+
+std::vector<double> FaceSolidAngle::breakpoints() const {
+  std::vector<double> b;
+  for (const Edge& e : edges_) {
+    b.push_back(e.d);
+    b.push_back(e.ra);
+    b.push_back(e.rb);
+  }
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+double FaceSolidAngle::moment(double p) const {
+  // Triangle (F, a, b): int dphi int_0^{rho_e} h (h^2 + rho^2)^((p-3)/2) rho drho with
+  // rho_e = d / cos(phi); in u = tan(phi) (smooth, bounded range):
+  //   int du / (1 + u^2) * h / (p - 1) [ (h^2 + d^2 (1 + u^2))^((p-1)/2) - h^(p-1) ].
+  const Gauss& g = gauss32();
+  double sum = 0;
+  for (const Edge& e : edges_) {
+    const double ua = std::tan(e.phi_a), ub = std::tan(e.phi_b);
+    const double mid = 0.5 * (ua + ub), half = 0.5 * (ub - ua);
+    double acc = 0;
+    for (std::size_t q = 0; q < g.x.size(); ++q) {
+      const double u = mid + half * g.x[q];
+      const double s2 = h_ * h_ + e.d * e.d * (1 + u * u);
+      double inner;
+      if (std::abs(p - 1) < 1e-12)
+        inner = h_ * 0.5 * std::log(s2 / (h_ * h_));
+      else
+        inner = h_ / (p - 1) * (std::pow(s2, 0.5 * (p - 1)) - std::pow(h_, p - 1));
+      acc += g.w[q] * inner / (1 + u * u);
+    }
+    sum += e.sign * acc * half;
+  }
+  return sum;
+}
+
+// ------------------------------------------------------------------ grids
+
+std::vector<double> make_grid(double lo, double hi, std::size_t n, bool log_spacing,
+                              const std::string& option) {
+  if (n < 2) throw InputError(option + ": needs at least 2 points, found " + std::to_string(n));
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi))
+    throw InputError(option + ": expected finite bounds with lo < hi, found " + std::to_string(lo) +
+                     " .. " + std::to_string(hi));
+  if (log_spacing && !(lo > 0))
+    throw InputError(option + ": a log grid needs lo > 0, found " + std::to_string(lo));
+  if (!(lo > -1))
+    throw InputError(option + ": omega_s >= -1 always (l >= 0); expected lo > -1, found " +
+                     std::to_string(lo));
+  std::vector<double> g(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / (n - 1);
+    g[k] = log_spacing ? lo * std::pow(hi / lo, t) : lo + (hi - lo) * t;
+  }
+  g.back() = hi;
+  return g;
+}
+
+std::vector<double> parse_grid(const std::string& text, const std::string& option) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ':')) parts.push_back(item);
+  const std::string expect = "expected lin:LO:HI:N or log:LO:HI:N, found '" + text + "'";
+  if (parts.size() != 4 || (parts[0] != "lin" && parts[0] != "log")) throw InputError(option + ": " + expect);
+  double lo, hi;
+  long n;
+  try {
+    std::size_t used;
+    lo = std::stod(parts[1], &used);
+    if (used != parts[1].size()) throw std::invalid_argument("lo");
+    hi = std::stod(parts[2], &used);
+    if (used != parts[2].size()) throw std::invalid_argument("hi");
+    n = std::stol(parts[3], &used);
+    if (used != parts[3].size()) throw std::invalid_argument("n");
+  } catch (const std::exception&) {
+    throw InputError(option + ": " + expect);
+  }
+  if (n < 2) throw InputError(option + ": N must be >= 2, found " + parts[3]);
+  return make_grid(lo, hi, static_cast<std::size_t>(n), parts[0] == "log", option);
+}
+
+// ------------------------------------------------------------------ per particle
+
+std::vector<double> particle_omega(const Snapshot& s, const Tessellation& t) {
+  std::vector<double> w(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double r = s.radius[i];
+    const double V = 4.0 / 3.0 * kPi * r * r * r;
+    w[i] = std::isinf(t.volume[i]) ? INFINITY : t.volume[i] / V - 1;  // PHYSICS.md omega_i
+  }
+  return w;
+}
+
+namespace {
+
+std::vector<FaceSolidAngle> cell_kernels(const Tessellation& t, std::size_t i) {
+  std::vector<FaceSolidAngle> k;
+  for (std::uint32_t f = t.face_offset[i]; f < t.face_offset[i + 1]; ++f) {
+    const Face& face = t.faces[f];
+    const std::uint32_t v0 = t.vertex_offset[f], v1 = t.vertex_offset[f + 1];
+    if (v1 - v0 < 3 || !(face.distance > 0)) continue;
+    k.emplace_back(t.vertices.data() + v0, v1 - v0, face.normal, face.distance);
+  }
+  return k;
+}
+
+bool has_polygons(const Tessellation& t) {
+  return t.vertex_offset.size() == t.faces.size() + 1 && !t.vertices.empty();
+}
+
+// Survival of omega_s for one cell's kernels at x (fraction of directions with omega_s > x),
+// and optionally the density -dS/dx.
+void cell_survival(const std::vector<FaceSolidAngle>& k, double r, double x, double& S, double* dens) {
+  S = 0;
+  if (dens) *dens = 0;
+  if (x <= -1) {
+    S = 1;
+    return;
+  }
+  const double L = r * std::cbrt(1 + x);
+  for (const FaceSolidAngle& f : k) {
+    if (L <= f.l_min()) {
+      S += f.total();
+      continue;
+    }
+    if (L >= f.l_max()) continue;
+    const double h = f.h();
+    const double rho = std::sqrt(std::max(0.0, L * L - h * h));
+    S += f.total() - f.within(rho);
+    if (dens) {
+      // -dS/dx = within_rate(rho) drho/dL dL/dx, drho/dL = L / rho, dL/dx = L / (3 (1 + x)).
+      const double rate = f.within_rate(rho);
+      if (rho > 0) *dens += rate * L * L / (rho * 3 * (1 + x));
+    }
+  }
+  S /= kFourPi;
+  if (dens) *dens /= kFourPi;
+}
+
+std::uint64_t splitmix64(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+double uniform01(std::uint64_t& s) { return (splitmix64(s) >> 11) * 0x1.0p-53; }
+double normal01(std::uint64_t& s) {
+  // Box-Muller; 1 - u keeps the log argument in (0, 1].
+  const double u = 1 - uniform01(s), v = uniform01(s);
+  return std::sqrt(-2 * std::log(u)) * std::cos(2 * kPi * v);
+}
+Eigen::Matrix3d random_rotation(std::uint64_t& s) {
+  // A normalised Gaussian quaternion is uniform on SO(3).
+  Eigen::Quaterniond q(normal01(s), normal01(s), normal01(s), normal01(s));
+  q.normalize();
+  return q.toRotationMatrix();
+}
+Vec3 random_direction(std::uint64_t& s) {
+  const double z = 2 * uniform01(s) - 1, ph = 2 * kPi * uniform01(s);
+  const double rr = std::sqrt(std::max(0.0, 1 - z * z));
+  return Vec3(rr * std::cos(ph), rr * std::sin(ph), z);
+}
+
+std::vector<Vec3> fibonacci_sphere(std::size_t m) {
+  std::vector<Vec3> d(m);
+  const double golden_angle = kPi * (3 - std::sqrt(5.0));
+  for (std::size_t k = 0; k < m; ++k) {
+    const double z = 1 - (2.0 * k + 1) / m;
+    const double rr = std::sqrt(std::max(0.0, 1 - z * z));
+    const double ph = golden_angle * k;
+    d[k] = Vec3(rr * std::cos(ph), rr * std::sin(ph), z);
+  }
+  return d;
+}
+
+// Runs body(block) for blocks 0..nblocks-1 on `threads` threads.
+template <class F>
+void parallel_blocks(std::size_t nblocks, int threads, F body) {
+  const int nt = std::max(1, std::min<int>(threads, static_cast<int>(nblocks)));
+  if (nt <= 1) {
+    for (std::size_t b = 0; b < nblocks; ++b) body(b);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  std::exception_ptr err;
+  std::mutex mu;
+  for (int k = 0; k < nt; ++k)
+    pool.emplace_back([&] {
+      try {
+        for (std::size_t b; (b = next++) < nblocks;) body(b);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!err) err = std::current_exception();
+      }
+    });
+  for (auto& th : pool) th.join();
+  if (err) std::rethrow_exception(err);
+}
+
+constexpr std::size_t kBlock = 64;  // particles per work block (fixed: thread-count independent sums)
+
+}  // namespace
+
+double cell_P_greater(const Tessellation& t, std::size_t i, double radius, double x) {
+  if (!has_polygons(t)) throw InputError("exact omega_s needs face polygons (TessellationOptions::polygons)");
+  double S;
+  cell_survival(cell_kernels(t, i), radius, x, S, nullptr);
+  return S;
+}
+
+double cell_mean_from_distribution(const Tessellation& t, std::size_t i, double radius) {
+  if (!has_polygons(t)) throw InputError("exact omega_s needs face polygons (TessellationOptions::polygons)");
+  // E[l^3] = int_0^inf 3 L^2 S(L) dL; per face: S_f(L) = total for L <= h, then
+  // total - within(sqrt(L^2 - h^2)) up to l_max, then 0. Breakpoints in L from the
+  // kernel's rho breakpoints; on each piece L = L0 + (L1 - L0) s^2 removes the one-sided
+  // (R - d)^(3/2) behaviour where a circle starts to cross an edge line.
+  const Gauss& g = gauss20();
+  double el3 = 0;
+  for (const FaceSolidAngle& f : cell_kernels(t, i)) {
+    const double h = f.h();
+    el3 += h * h * h * f.total();  // int_0^h 3 L^2 total dL
+    std::vector<double> Ls = {h};
+    for (double rb : f.breakpoints()) Ls.push_back(std::sqrt(h * h + rb * rb));
+    Ls.push_back(f.l_max());
+    std::sort(Ls.begin(), Ls.end());
+    for (std::size_t q = 0; q + 1 < Ls.size(); ++q) {
+      const double L0 = std::max(Ls[q], h), L1 = std::min(Ls[q + 1], f.l_max());
+      if (!(L1 > L0)) continue;
+      double acc = 0;
+      for (std::size_t k = 0; k < g.x.size(); ++k) {
+        const double s = 0.5 * (g.x[k] + 1);
+        const double L = L0 + (L1 - L0) * s * s;
+        const double rho = std::sqrt(std::max(0.0, L * L - h * h));
+        // dL = 2 (L1 - L0) s ds, ds = dx / 2.
+        acc += g.w[k] * 0.5 * 3 * L * L * (f.total() - f.within(rho)) * 2 * (L1 - L0) * s;
+      }
+      el3 += acc;
+    }
+  }
+  el3 /= kFourPi;
+  return el3 / (radius * radius * radius) - 1;
+}
+
+OmegaSDistribution omega_s_distribution(const Snapshot& s, const Tessellation& t,
+                                        const std::vector<char>& region, const OmegaSOptions& opt) {
+  const std::size_t n = s.size();
+  if (t.size() != n)
+    throw InputError("omega_s: tessellation has " + std::to_string(t.size()) + " cells for " +
+                     std::to_string(n) + " particles");
+  if (!region.empty() && region.size() != n)
+    throw InputError("region mask has " + std::to_string(region.size()) +
+                     " entries, expected one per particle (" + std::to_string(n) + ")");
+  OmegaSDistribution out;
+  out.grid = opt.grid.empty() ? make_grid(1e-3, 10, 81, true) : opt.grid;
+  for (std::size_t k = 0; k < out.grid.size(); ++k)
+    if (!std::isfinite(out.grid[k]) || (k > 0 && !(out.grid[k] > out.grid[k - 1])))
+      throw InputError("--omega-grid: values must be finite and strictly increasing");
+  const std::size_t G = out.grid.size();
+  const bool exact = opt.method == OmegaSMethod::Exact;
+  if (exact && !has_polygons(t))
+    throw InputError("exact omega_s needs face polygons: tessellate with TessellationOptions::polygons = true");
+  if (!exact) {
+    if (opt.replicates < 2) throw InputError("--omega-replicates: need >= 2 for an error estimate");
+    if (opt.samples < static_cast<std::size_t>(opt.replicates))
+      throw InputError("--omega-samples: need at least one direction per replicate, found " +
+                       std::to_string(opt.samples));
+  }
+  if (opt.threads < 1) throw InputError("--threads: must be >= 1");
+
+  // Which particles enter the distribution.
+  std::vector<std::size_t> used;
+  out.used.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!region.empty() && !region[i]) continue;
+    ++out.n_region;
+    const std::uint8_t st = t.status[i];
+    if ((st & kCellEmpty) || t.volume[i] == 0) { ++out.n_empty; continue; }
+    if ((st & kCellUnbounded) || std::isinf(t.volume[i])) { ++out.n_unbounded; continue; }
+    if ((st & kCellClipped) && !opt.include_clipped) { ++out.n_clipped; continue; }
+    bool outside = (st & kCellCentreOutside) != 0;
+    for (std::uint32_t f = t.face_offset[i]; f < t.face_offset[i + 1] && !outside; ++f)
+      outside = !(t.faces[f].distance > 0);
+    if (outside) { ++out.n_centre_outside; continue; }
+    used.push_back(i);
+    out.used[i] = 1;
+  }
+  out.n_used = used.size();
+  auto warn = [&](std::size_t c, const char* what) {
+    if (c) out.warnings.push_back(std::to_string(c) + " particle(s) of the region excluded from omega_s: " + what);
+  };
+  warn(out.n_empty, "empty power cell");
+  warn(out.n_unbounded, "unbounded cell (open boundary)");
+  warn(out.n_clipped, "cell clipped at an open wall");
+  warn(out.n_centre_outside, "centre outside its own power cell (l undefined for some directions)");
+
+  out.P_greater.assign(G, 0);
+  out.P_greater_err.assign(G, 0);
+  out.density.assign(G, 0);
+  if (opt.particle_moments) {
+    out.particle_mean.assign(n, 0);
+    out.particle_variance.assign(n, 0);
+  }
+  std::vector<double> cell_omega(n, 0);
+  for (std::size_t i : used) {
+    const double r = s.radius[i];
+    cell_omega[i] = t.volume[i] / (4.0 / 3.0 * kPi * r * r * r) - 1;
+  }
+  const std::size_t nb = (used.size() + kBlock - 1) / kBlock;
+  if (used.empty()) {
+    out.method = exact ? "exact" : "sampled";
+    out.warnings.push_back("no usable particle in the region: omega_s distribution is empty");
+    return out;
+  }
+  for (std::size_t i : used) out.mean_cell_omega += cell_omega[i];
+  out.mean_cell_omega /= used.size();
+
+  if (exact) {
+    out.method = "exact";
+    std::vector<double> blockP(nb * G, 0), blockD(nb * G, 0), blockMean(nb, 0);
+    parallel_blocks(nb, opt.threads, [&](std::size_t b) {
+      for (std::size_t q = b * kBlock; q < std::min(used.size(), (b + 1) * kBlock); ++q) {
+        const std::size_t i = used[q];
+        const double r = s.radius[i];
+        const std::vector<FaceSolidAngle> k = cell_kernels(t, i);
+        for (std::size_t x = 0; x < G; ++x) {
+          double S, D;
+          cell_survival(k, r, out.grid[x], S, &D);
+          blockP[b * G + x] += S;
+          blockD[b * G + x] += D;
+        }
+        // Mean of omega_s from the fan quadrature of l^3 (independent of t.volume).
+        double m3 = 0, m6 = 0;
+        for (const FaceSolidAngle& f : k) m3 += f.moment(3);
+        const double r3 = r * r * r;
+        const double mean_i = m3 / (kFourPi * r3) - 1;
+        blockMean[b] += mean_i;
+        if (opt.particle_moments) {
+          for (const FaceSolidAngle& f : k) m6 += f.moment(6);
+          const double e2 = m6 / (kFourPi * r3 * r3);  // E[(l/r)^6]
+          out.particle_mean[i] = mean_i;
+          out.particle_variance[i] = std::max(0.0, e2 - (mean_i + 1) * (mean_i + 1));
+        }
+      }
+    });
+    for (std::size_t b = 0; b < nb; ++b) {
+      for (std::size_t x = 0; x < G; ++x) {
+        out.P_greater[x] += blockP[b * G + x];
+        out.density[x] += blockD[b * G + x];
+      }
+      out.mean += blockMean[b];
+    }
+    for (std::size_t x = 0; x < G; ++x) {
+      out.P_greater[x] /= used.size();
+      out.density[x] /= used.size();
+    }
+    out.mean /= used.size();
+    return out;
+  }
+
+  // Sampled.
+  const int K = opt.replicates;
+  const std::size_t m = opt.samples / K;  // directions per replicate and particle
+  {
+    std::ostringstream o;
+    o << "sampled(" << m * K << " dirs, " << (opt.directions == DirectionSet::Fibonacci ? "fibonacci" : "random")
+      << ", seed " << opt.seed << ", " << K << " replicates)";
+    out.method = o.str();
+  }
+  const std::vector<Vec3> fib = opt.directions == DirectionSet::Fibonacci ? fibonacci_sphere(m) : std::vector<Vec3>{};
+  // hist[rep][c]: directions whose omega_s exceeds exactly c grid points. Integers: exact sums.
+  std::vector<std::uint64_t> blockHist(nb * K * (G + 1), 0);
+  std::vector<double> sum_rep(used.size() * K, 0);  // per particle and replicate sum of omega_s
+  parallel_blocks(nb, opt.threads, [&](std::size_t b) {
+    std::vector<Vec3> nrm;
+    std::vector<double> hh;
+    for (std::size_t q = b * kBlock; q < std::min(used.size(), (b + 1) * kBlock); ++q) {
+      const std::size_t i = used[q];
+      const double r = s.radius[i];
+      nrm.clear();
+      hh.clear();
+      for (std::uint32_t f = t.face_offset[i]; f < t.face_offset[i + 1]; ++f) {
+        nrm.push_back(t.faces[f].normal);
+        hh.push_back(t.faces[f].distance);
+      }
+      std::uint64_t state = opt.seed ^ (0xD1B54A32D192ED03ull * (i + 1));
+      double sq = 0, sm = 0;
+      for (int rep = 0; rep < K; ++rep) {
+        Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+        if (opt.directions == DirectionSet::Fibonacci) rot = random_rotation(state);
+        std::uint64_t* hist = &blockHist[(b * K + rep) * (G + 1)];
+        double acc = 0;
+        for (std::size_t d = 0; d < m; ++d) {
+          const Vec3 dir = opt.directions == DirectionSet::Fibonacci ? Vec3(rot * fib[d]) : random_direction(state);
+          // l(s) = min over faces with s.n > 0 of h / (s.n) (PHYSICS.md boundary distance).
+          double l = INFINITY;
+          for (std::size_t f = 0; f < nrm.size(); ++f) {
+            const double c = dir.dot(nrm[f]);
+            if (c > 0) l = std::min(l, hh[f] / c);
+          }
+          const double lr = l / r;
+          const double w = lr * lr * lr - 1;
+          acc += w;
+          sq += (w + 1) * (w + 1);
+          const std::size_t c = std::lower_bound(out.grid.begin(), out.grid.end(), w) - out.grid.begin();
+          ++hist[c];
+        }
+        sum_rep[q * K + rep] = acc;
+        sm += acc;
+      }
+      if (opt.particle_moments) {
+        const double M = static_cast<double>(m * K);
+        const double mean = sm / M;
+        out.particle_mean[i] = mean;
+        out.particle_variance[i] = std::max(0.0, sq / M - (mean + 1) * (mean + 1));
+      }
+    }
+  });
+  std::vector<std::vector<double>> Prep(K, std::vector<double>(G, 0));
+  std::vector<double> mean_rep(K, 0);
+  const double per_rep = static_cast<double>(used.size()) * m;
+  std::vector<std::uint64_t> total(G + 1, 0);
+  for (int rep = 0; rep < K; ++rep) {
+    std::vector<std::uint64_t> h(G + 1, 0);
+    for (std::size_t b = 0; b < nb; ++b)
+      for (std::size_t c = 0; c <= G; ++c) h[c] += blockHist[(b * K + rep) * (G + 1) + c];
+    // P_>(x_k) = fraction with omega_s > x_k = counts with c > k.
+    std::uint64_t above = 0;
+    for (std::size_t x = G; x-- > 0;) {
+      above += h[x + 1];
+      Prep[rep][x] = above / per_rep;
+    }
+    for (std::size_t c = 0; c <= G; ++c) total[c] += h[c];
+    for (std::size_t q = 0; q < used.size(); ++q) mean_rep[rep] += sum_rep[q * K + rep];
+    mean_rep[rep] /= per_rep;
+  }
+  auto mean_and_se = [&](auto value) {
+    double mu = 0, v = 0;
+    for (int rep = 0; rep < K; ++rep) mu += value(rep);
+    mu /= K;
+    for (int rep = 0; rep < K; ++rep) v += (value(rep) - mu) * (value(rep) - mu);
+    return std::pair<double, double>(mu, std::sqrt(v / (K - 1) / K));
+  };
+  for (std::size_t x = 0; x < G; ++x) {
+    auto [mu, se] = mean_and_se([&](int rep) { return Prep[rep][x]; });
+    out.P_greater[x] = mu;
+    out.P_greater_err[x] = se;
+  }
+  auto [mu, se] = mean_and_se([&](int rep) { return mean_rep[rep]; });
+  out.mean = mu;
+  out.mean_err = se;
+  const double all = per_rep * K;
+  for (std::size_t x = 0; x + 1 < G; ++x)
+    out.density[x] = total[x + 1] / all / (out.grid[x + 1] - out.grid[x]);
+  return out;
+}
+
+}  // namespace pack::voronoi

@@ -48,3 +48,13 @@ inline constexpr double kFitGradientTolerance = 1e-16;
 inline constexpr double kFitMinReciprocalCondition = 1e-14;
 
 }  // namespace pack::tol
+
+namespace pack::tol {
+
+/// Exact omega_s (free_volume.cpp): a fan triangle (F, a, b) whose |a x b| is below this
+/// fraction of |a| |b| has F on the edge line; its solid angle is below ~1e-13 sr of
+/// a face, far under the 1e-10 accuracy target, so it is skipped rather than letting
+/// atan2 of two near-zero numbers pick an arbitrary orientation.
+inline constexpr double kFanDegenerateRelative = 1e-13;
+
+}  // namespace pack::tol

@@ -1,5 +1,7 @@
 #include "dem/engine.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -33,8 +35,14 @@ Engine::Engine(const ContactModel& particle_model, const ContactModel& wall_mode
 
 void Engine::set_external_force(std::size_t i, const Vec3& f) {
   if (fext_.size() < x_.size()) fext_.resize(x_.size(), Vec3::Zero());
+  if (text_.size() < x_.size()) text_.resize(x_.size(), Vec3::Zero());
   fext_[i] = f;
   has_fext_ = true;
+}
+
+void Engine::set_external_torque(std::size_t i, const Vec3& t) {
+  set_external_force(i, has_fext_ && i < fext_.size() ? fext_[i] : Vec3::Zero());
+  text_[i] = t;
 }
 
 std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, const Vec3& omega,
@@ -63,7 +71,10 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, co
   w_.push_back(omega);
   f_.push_back(Vec3::Zero());
   t_.push_back(Vec3::Zero());
-  if (has_fext_) fext_.push_back(Vec3::Zero());
+  if (has_fext_) {
+    fext_.push_back(Vec3::Zero());
+    text_.push_back(Vec3::Zero());
+  }
   r_.push_back(radius);
   // Fixed spheres: infinite mass (inverse 0).
   const double vol = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
@@ -422,7 +433,10 @@ void Engine::compute_forces() {
       t += wall_out_[i].torque_i;
     }
     f += m_[i] * g;
-    if (has_fext_) f += fext_[i];
+    if (has_fext_) {
+      f += fext_[i];
+      t += text_[i];
+    }
     f_[i] = f;
     t_[i] = t;
   }
@@ -553,7 +567,7 @@ void Engine::save(std::ostream& o) const {
   const std::uint8_t flags = (rebuild_pending_ ? 1 : 0) | (forces_valid_ ? 2 : 0) | (has_fext_ ? 4 : 0);
   put(o, flags);
   put_vec(o, x_); put_vec(o, v_); put_vec(o, w_); put_vec(o, f_); put_vec(o, t_);
-  put_vec(o, fext_); put_vec(o, r_); put_vec(o, m_); put_vec(o, inv_m_); put_vec(o, inv_i_);
+  put_vec(o, fext_); put_vec(o, text_); put_vec(o, r_); put_vec(o, m_); put_vec(o, inv_m_); put_vec(o, inv_i_);
   put_vec(o, row_start_); put_vec(o, nbr_); put_vec(o, state_); put_vec(o, out_);
   put_vec(o, col_start_); put_vec(o, col_entry_); put_vec(o, wall_state_);
   put_vec(o, wall_out_); put_vec(o, x_ref_);
@@ -584,7 +598,7 @@ void Engine::load(std::istream& in, const std::string& where) {
   forces_valid_ = flags & 2;
   has_fext_ = flags & 4;
   get_vec(in, x_, where); get_vec(in, v_, where); get_vec(in, w_, where);
-  get_vec(in, f_, where); get_vec(in, t_, where); get_vec(in, fext_, where);
+  get_vec(in, f_, where); get_vec(in, t_, where); get_vec(in, fext_, where); get_vec(in, text_, where);
   get_vec(in, r_, where); get_vec(in, m_, where); get_vec(in, inv_m_, where);
   get_vec(in, inv_i_, where); get_vec(in, row_start_, where); get_vec(in, nbr_, where);
   get_vec(in, state_, where); get_vec(in, out_, where); get_vec(in, col_start_, where);

@@ -83,6 +83,11 @@ class Engine {
   void set_angular_velocity(std::size_t i, const Vec3& w) { w_[i] = w; }
   /// External force added to particle i every step (N), e.g. a pull in a test.
   void set_external_force(std::size_t i, const Vec3& f);
+  /// External torque added to particle i every step (N m).
+  void set_external_torque(std::size_t i, const Vec3& t);
+  /// Locks the rotation of particle i (infinite moment of inertia), e.g. for a pure
+  /// sliding test.
+  void lock_rotation(std::size_t i) { inv_i_[i] = 0; }
 
   EnergyReport energy() const;
   /// The current contact list (forces and torques on i), recomputed from the stored
@@ -120,7 +125,7 @@ class Engine {
   double r_max_ = 0;
   double density_ = 0;  // rho_p of the particles (kg/m^3)
 
-  std::vector<Vec3> x_, v_, w_, f_, t_, fext_;
+  std::vector<Vec3> x_, v_, w_, f_, t_, fext_, text_;
   std::vector<double> r_, m_, inv_m_, inv_i_;
   // Neighbour list (CSR over i, entries j > i in increasing order).
   std::vector<std::uint32_t> row_start_, nbr_;

@@ -1,0 +1,258 @@
+// Known-answer tests of the engine: two-body impacts (Hertz, JKR), sliding and rolling
+// thresholds of a sphere on the floor, checkpoint resume.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "dem/contact_kernels.h"
+#include "dem/contact_model.h"
+#include "dem/engine.h"
+#include "core/errors.h"
+
+namespace k = pack::dem::kernel;
+using pack::Vec3;
+using pack::dem::ContactModel;
+using pack::dem::Engine;
+using pack::dem::EngineSettings;
+using pack::dem::make_part;
+using pack::dem::Material;
+using pack::dem::Mechanism;
+
+namespace {
+
+constexpr double kRadius = 5e-6;  // m
+constexpr double kRho = 2500;     // kg/m^3
+const Material kMat{1e8, 0.3, kRho};
+
+ContactModel model(const char* normal, double w, const char* damping, double e,
+                   const char* sliding, double mu, const char* rolling, double xi,
+                   const char* twisting) {
+  return ContactModel(make_part(Mechanism::Normal, normal, {{"w", w}}),
+                      make_part(Mechanism::Damping, damping, {{"e", e}}),
+                      make_part(Mechanism::Sliding, sliding, {{"mu", mu}}),
+                      make_part(Mechanism::Rolling, rolling, {{"xi_crit", xi}}),
+                      make_part(Mechanism::Twisting, twisting));
+}
+
+double sphere_mass() { return kRho * 4.0 / 3.0 * std::numbers::pi * std::pow(kRadius, 3); }
+
+struct ImpactResult {
+  double contact_time = 0, peak_force = 0, v_out = 0, energy_in = 0, energy_out = 0;
+  bool separated = false;
+};
+
+// Two equal spheres approaching head-on at relative speed v along x, no gravity.
+ImpactResult head_on(const ContactModel& m, double v, double dt, double max_time) {
+  EngineSettings s;
+  s.periodic_xy = false;
+  s.floor = false;
+  s.gravity = Vec3::Zero();
+  s.dt = dt;
+  Engine e(m, m, kMat, kMat, s);
+  const double gap = 0.01 * kRadius;
+  e.add_particle(Vec3(-kRadius - gap, 0, 0), Vec3(0.5 * v, 0, 0), kRadius);
+  e.add_particle(Vec3(kRadius + gap, 0, 0), Vec3(-0.5 * v, 0, 0), kRadius);
+  ImpactResult r;
+  r.energy_in = e.energy().kinetic_translation;
+  bool touched = false;
+  std::int64_t first = -1, last = -1;
+  while (e.time() < max_time) {
+    e.step();
+    const bool in_contact = !e.contacts().empty();
+    if (in_contact) {
+      touched = true;
+      if (first < 0) first = e.steps();
+      last = e.steps();
+      r.peak_force = std::max(r.peak_force, e.forces()[0].norm());
+    } else if (touched) {
+      r.separated = true;
+      break;
+    }
+  }
+  r.contact_time = (last - first + 1) * dt;
+  r.v_out = e.velocities()[1][0] - e.velocities()[0][0];
+  r.energy_out = e.energy().kinetic_translation;
+  return r;
+}
+
+}  // namespace
+
+TEST(HertzImpact, ContactTimeAndPeakForceWithinOnePercent) {
+  const auto m = model("hertz", 0, "none", 1, "none", 0, "none", 1e-9, "none");
+  const double v = 0.5;
+  const double e_eff = k::effective_modulus(kMat.youngs_modulus, kMat.poisson,
+                                            kMat.youngs_modulus, kMat.poisson);
+  const double m_eff = 0.5 * sphere_mass(), r_eff = 0.5 * kRadius;
+  const double tc = k::hertz_contact_time(m_eff, r_eff, e_eff, v);
+  const auto r = head_on(m, v, tc / 2000, 10 * tc);
+  ASSERT_TRUE(r.separated);
+  EXPECT_NEAR(r.contact_time / tc, 1.0, 0.01);
+  EXPECT_NEAR(r.peak_force / k::hertz_peak_force(m_eff, r_eff, e_eff, v), 1.0, 0.01);
+  // Energy conserved without damping: the Verlet error is O((dt/tc)^2).
+  EXPECT_NEAR(r.energy_out / r.energy_in, 1.0, 1e-6);
+  EXPECT_NEAR(r.v_out, v, 1e-6 * v);  // elastic: speed returned
+}
+
+TEST(HertzImpact, RestitutionMatchesDampingFormulaAtAnySpeed) {
+  // alpha is calibrated from e (restitution_for_alpha); for Hertz the restitution of the
+  // law eta = alpha sqrt(m k_N) does not depend on speed, so e is recovered at every v.
+  for (double e : {0.9, 0.5}) {
+    const auto m = model("hertz", 0, "tsuji", e, "none", 0, "none", 1e-9, "none");
+    for (double v : {0.05, 0.5, 2.0}) {
+      const double e_eff = k::effective_modulus(kMat.youngs_modulus, kMat.poisson,
+                                                kMat.youngs_modulus, kMat.poisson);
+      const double tc = k::hertz_contact_time(0.5 * sphere_mass(), 0.5 * kRadius, e_eff, v);
+      const auto r = head_on(m, v, tc / 1000, 10 * tc);
+      ASSERT_TRUE(r.separated);
+      EXPECT_NEAR(r.v_out / v, e, 0.01 * e) << "e=" << e << " v=" << v;
+    }
+  }
+}
+
+namespace {
+// Energy lost in one undamped JKR cycle: the tension tail from delta = 0 to -delta_C,
+// W = -Integral_{-delta_C}^{0} F dd = c F_C delta_C with, in x = a/a0 along the branch,
+// c = -6^(1/3) [G(x0) - G(xc)], G(x) = (16/5) x^5 - (16/3) x^(7/2) + (4/3) x^2,
+// x0 = (2/3)^(2/3) (delta = 0), xc = (1/6)^(2/3) (pull-off); c = 0.93550.
+// A head-on collision sticks when (1/2) m_eff v^2 < W: v_c = sqrt(2 W / m_eff).
+double jkr_cycle_loss_coefficient() {
+  auto g = [](double x) { return 3.2 * std::pow(x, 5) - 16.0 / 3.0 * std::pow(x, 3.5) + 4.0 / 3.0 * x * x; };
+  return -k::kCbrt6 * (g(std::pow(2.0 / 3.0, 2.0 / 3.0)) - g(std::pow(1.0 / 6.0, 2.0 / 3.0)));
+}
+}  // namespace
+
+TEST(JkrImpact, CriticalStickingVelocityFromEnergyBalance) {
+  EXPECT_NEAR(jkr_cycle_loss_coefficient(), 0.93550, 1e-5);
+  const double w = 0.05;
+  const auto m = model("jkr", w, "none", 1, "none", 0, "none", 1e-9, "none");
+  const double e_eff = k::effective_modulus(kMat.youngs_modulus, kMat.poisson,
+                                            kMat.youngs_modulus, kMat.poisson);
+  const double r_eff = 0.5 * kRadius, m_eff = 0.5 * sphere_mass();
+  const double fc = k::jkr_pulloff_force(r_eff, w);
+  const double a0 = k::jkr_zero_load_radius(r_eff, w, e_eff);
+  const double dc = k::jkr_pulloff_distance(a0, r_eff);
+  const double v_c = std::sqrt(2 * jkr_cycle_loss_coefficient() * fc * dc / m_eff);
+  const double tc = k::hertz_contact_time(m_eff, r_eff, e_eff, v_c);
+  const double dt = std::min(tc / 2000, dc / v_c / 400);
+  // Just below: captured (never separates within 20 contact times).
+  const auto below = head_on(m, 0.97 * v_c, dt, 20 * tc);
+  EXPECT_FALSE(below.separated);
+  // Just above: escapes with the kinetic energy left after the loss W.
+  for (double f : {1.03, 1.5}) {
+    const auto above = head_on(m, f * v_c, dt, 20 * tc);
+    ASSERT_TRUE(above.separated) << f;
+    const double expect = v_c * std::sqrt(f * f - 1);
+    EXPECT_NEAR(above.v_out / expect, 1.0, 0.02) << f;
+  }
+}
+
+namespace {
+// A sphere resting on the adhesive floor under gravity, settled.
+Engine sphere_on_floor(const ContactModel& m, double dt, bool lock_rotation) {
+  EngineSettings s;
+  s.periodic_xy = false;
+  s.floor = true;
+  s.dt = dt;
+  Engine e(m, m, kMat, kMat, s);
+  e.add_particle(Vec3(0, 0, kRadius), Vec3::Zero(), kRadius);
+  if (lock_rotation) e.lock_rotation(0);
+  for (int i = 0; i < 20000; ++i) e.step();
+  return e;
+}
+}  // namespace
+
+TEST(SlidingThreshold, PullJustBelowHoldsJustAboveSlides) {
+  const double w = 0.05, mu = 0.3;
+  const auto m = model("jkr", w, "tsuji", 0.5, "mindlin", mu, "none", 1e-9, "none");
+  const double dt = 2e-9;
+  for (double frac : {0.97, 1.03}) {
+    Engine e = sphere_on_floor(m, dt, true);
+    auto c = e.contacts();
+    ASSERT_EQ(c.size(), 1u);
+    const double f_ne = c[0].normal_force.norm() * (c[0].normal_force[2] > 0 ? 1 : -1);
+    const double fc = k::jkr_pulloff_force(kRadius, w);
+    const double f_crit = k::sliding_limit(mu, f_ne, fc);
+    // Ramp the pull over 2e4 steps (many tangential periods), then hold.
+    const int ramp = 20000, hold = 20000;
+    for (int i = 0; i < ramp + hold; ++i) {
+      const double f = frac * f_crit * std::min(1.0, (i + 1.0) / ramp);
+      e.set_external_force(0, Vec3(f, 0, 0));
+      e.step();
+    }
+    c = e.contacts();
+    ASSERT_EQ(c.size(), 1u) << frac;
+    if (frac < 1) {
+      EXPECT_LT(std::fabs(e.velocities()[0][0]), 1e-6) << "held below the limit";
+      EXPECT_FALSE(c[0].flags & pack::kContactSliding);
+      EXPECT_NEAR(c[0].tangential_force[0], -frac * f_crit, 1e-3 * f_crit);
+    } else {
+      // Net force (frac - 1) F_crit accelerates it: v ~ 0.03 F_crit t / m > 0.
+      EXPECT_GT(e.velocities()[0][0], 0.5 * (frac - 1) * f_crit * hold * dt / e.mass(0));
+      EXPECT_TRUE(c[0].flags & pack::kContactSliding);
+    }
+  }
+}
+
+TEST(RollingThreshold, TorqueJustBelowHoldsJustAboveRolls) {
+  const double w = 0.05, xi = 5e-9;
+  const auto m = model("jkr", w, "tsuji", 0.5, "mindlin", 0.5, "sds", xi, "none");
+  const double dt = 2e-9;
+  for (double frac : {0.97, 1.03}) {
+    Engine e = sphere_on_floor(m, dt, false);
+    auto c = e.contacts();
+    ASSERT_EQ(c.size(), 1u);
+    const double a0 = k::jkr_zero_load_radius(kRadius, w, k::effective_modulus(1e8, 0.3, 1e8, 0.3));
+    const double fc = k::jkr_pulloff_force(kRadius, w);
+    const double m_crit = k::rolling_limit(k::rolling_stiffness(fc, c[0].contact_radius, a0), xi);
+    const int ramp = 40000, hold = 40000;
+    for (int i = 0; i < ramp + hold; ++i) {
+      const double t = frac * m_crit * std::min(1.0, (i + 1.0) / ramp);
+      e.set_external_torque(0, Vec3(0, t, 0));
+      e.step();
+    }
+    c = e.contacts();
+    ASSERT_EQ(c.size(), 1u) << frac;
+    if (frac < 1) {
+      EXPECT_LT(std::fabs(e.angular_velocities()[0][1]) * kRadius, 1e-6);
+      EXPECT_FALSE(c[0].flags & pack::kContactRolling);
+      EXPECT_NEAR(c[0].rolling_torque[1], -frac * m_crit, 2e-3 * m_crit);
+    } else {
+      EXPECT_GT(e.angular_velocities()[0][1] * kRadius, 1e-5);  // rolling away
+      EXPECT_TRUE(c[0].flags & pack::kContactRolling);
+    }
+  }
+}
+
+TEST(Checkpoint, ResumeIsBitIdentical) {
+  const auto m = model("jkr", 0.05, "tsuji", 0.5, "mindlin", 0.3, "sds", 2e-9, "marshall");
+  EngineSettings s;
+  s.box_x = s.box_y = 20 * kRadius;
+  s.dt = 5e-9;
+  auto build = [&]() {
+    Engine e(m, m, kMat, kMat, s);
+    for (int q = 0; q < 40; ++q)
+      e.add_particle(Vec3((q % 6 + 0.5) * 3 * kRadius, (q / 6 % 6 + 0.5) * 3 * kRadius,
+                          kRadius * (1.2 + 2.5 * (q / 36) + 0.3 * (q % 3))),
+                     Vec3(0.01 * (q % 5), -0.02 * (q % 3), -0.3), kRadius);
+    return e;
+  };
+  Engine a = build();
+  for (int i = 0; i < 4000; ++i) a.step();
+  Engine b = build();
+  for (int i = 0; i < 2000; ++i) b.step();
+  std::stringstream ck;
+  b.save(ck);
+  Engine c = build();
+  c.load(ck, "memory");
+  for (int i = 0; i < 2000; ++i) c.step();
+  ASSERT_EQ(a.size(), c.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.positions()[i], c.positions()[i]) << i;
+    EXPECT_EQ(a.angular_velocities()[i], c.angular_velocities()[i]) << i;
+  }
+  EXPECT_GT(a.contacts().size(), 0u);
+  std::stringstream bad("not a checkpoint");
+  EXPECT_THROW(c.load(bad, "bad.ck"), pack::InputError);
+}

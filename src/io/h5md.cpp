@@ -305,8 +305,10 @@ struct WriterCore {
       attr_strings(path, boxg, "boundary", b);
       const double edges[3] = {s.box.length(0), s.box.length(1), s.box.length(2)};
       write_dataset(path, boxg, "edges", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, edges);
-      // Our extension: the lower corner, so that boxes not starting at 0 survive.
+      // Our extension: the lower corner, so that boxes not starting at 0 survive, and
+      // the upper one, because lo + (hi - lo) need not round back to hi bit for bit.
       write_dataset(path, boxg, "lo", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, s.box.lo.data());
+      write_dataset(path, boxg, "hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, s.box.hi.data());
     }
     auto element = [&](const std::string& name, hid_t file_type, hid_t mem_type,
                        std::vector<hsize_t> frame_dims) {
@@ -572,18 +574,17 @@ struct H5Reader {
     Hid sp(H5Aget_space(a), H5Sclose);
     const hssize_t count = std::max<hssize_t>(H5Sget_simple_extent_npoints(sp), 1);
     std::vector<std::string> out;
+    // The memory type copies the file type so that its character set matches (HDF5
+    // does not convert between ASCII and UTF-8).
     if (H5Tis_variable_str(t) > 0) {
-      Hid mt(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(mt, H5T_VARIABLE);
+      Hid mt(H5Tcopy(t), H5Tclose);
       std::vector<char*> ptrs(count, nullptr);
       if (H5Aread(a, mt, ptrs.data()) < 0) fail("cannot read attribute '" + name + "' of " + where);
       for (auto* p : ptrs) out.emplace_back(p ? p : "");
       H5Dvlen_reclaim(mt, sp, H5P_DEFAULT, ptrs.data());
     } else {
       const std::size_t len = H5Tget_size(t);
-      Hid mt(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(mt, len);
-      H5Tset_strpad(mt, H5T_STR_NULLPAD);
+      Hid mt(H5Tcopy(t), H5Tclose);
       std::vector<char> buf(len * count + 1, '\0');
       if (H5Aread(a, mt, buf.data()) < 0) fail("cannot read attribute '" + name + "' of " + where);
       for (hssize_t k = 0; k < count; ++k) {
@@ -707,9 +708,11 @@ struct H5Reader {
     else edges = read_all<double>(g + "/edges", H5T_NATIVE_DOUBLE, {3});
     std::vector<double> lo{0, 0, 0};  // H5MD itself has no origin: 0 unless our 'lo' is there
     if (is_dataset(g + "/lo")) lo = read_all<double>(g + "/lo", H5T_NATIVE_DOUBLE, {3});
+    std::vector<double> hi;
+    if (is_dataset(g + "/hi")) hi = read_all<double>(g + "/hi", H5T_NATIVE_DOUBLE, {3});
     for (int k = 0; k < 3; ++k) {
       b.lo[k] = lo[k];
-      b.hi[k] = lo[k] + edges[k];
+      b.hi[k] = hi.empty() ? lo[k] + edges[k] : hi[k];
     }
     return b;
   }

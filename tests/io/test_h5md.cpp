@@ -1,0 +1,343 @@
+// H5MD writer and reader: layout as H5MD 1.1 prescribes (checked with the HDF5 C API
+// directly, as another H5MD reader would see it), bit-exact round trip of every field,
+// "no contact list" vs "zero contacts", trajectories, missing datasets.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "io/snapshot_io.h"
+#include "io_test_util.h"
+
+using pack::Snapshot;
+using pack::Vec3;
+using pack::io::ExtraColumn;
+using pack::io::FrameSelection;
+using namespace iotest;
+
+namespace {
+
+std::vector<hsize_t> dims_of(hid_t file, const char* path) {
+  hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  if (d < 0) return {};
+  hid_t sp = H5Dget_space(d);
+  const int rank = H5Sget_simple_extent_ndims(sp);
+  std::vector<hsize_t> dims(rank > 0 ? rank : 0);
+  if (rank > 0) H5Sget_simple_extent_dims(sp, dims.data(), nullptr);
+  H5Sclose(sp);
+  H5Dclose(d);
+  return dims;
+}
+
+std::string string_attr(hid_t obj, const char* name, std::size_t index = 0) {
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  EXPECT_GE(a, 0) << name;
+  hid_t t = H5Aget_type(a);
+  hid_t sp = H5Aget_space(a);
+  const std::size_t len = H5Tget_size(t);
+  const hssize_t n = std::max<hssize_t>(H5Sget_simple_extent_npoints(sp), 1);
+  std::vector<char> buf(len * n + 1, 0);
+  H5Aread(a, t, buf.data());
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Aclose(a);
+  return std::string(buf.data() + index * len, strnlen(buf.data() + index * len, len));
+}
+
+void delete_link(const std::string& file, const char* path) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Ldelete(f, path, H5P_DEFAULT), 0) << path;
+  H5Fclose(f);
+}
+
+void expect_same_contacts(const Snapshot& a, const Snapshot& b) {
+  ASSERT_EQ(a.has_contacts, b.has_contacts);
+  ASSERT_EQ(a.contacts.size(), b.contacts.size());
+  for (std::size_t c = 0; c < a.contacts.size(); ++c) {
+    const auto &x = a.contacts[c], &y = b.contacts[c];
+    EXPECT_EQ(x.i, y.i);
+    EXPECT_EQ(x.j, y.j);
+    EXPECT_TRUE(same_vec(x.normal_force, y.normal_force));
+    EXPECT_TRUE(same_vec(x.tangential_force, y.tangential_force));
+    EXPECT_TRUE(same_vec(x.rolling_torque, y.rolling_torque));
+    EXPECT_TRUE(same_vec(x.twisting_torque, y.twisting_torque));
+    EXPECT_TRUE(same_bits(x.overlap, y.overlap));
+    EXPECT_TRUE(same_bits(x.contact_radius, y.contact_radius));
+    EXPECT_EQ(x.flags, y.flags);
+  }
+}
+
+}  // namespace
+
+TEST(H5md, RoundTripIsBitExactForEveryField) {
+  const Snapshot a = random_snapshot(1000, 11, true);
+  std::vector<ExtraColumn> extra{{"volume", {}}, {"omega_s", {}}};
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    extra[0].values.push_back(a.radius[k] * 1.7);
+    extra[1].values.push_back(k == 5 ? INFINITY : -1.0 / (k + 3));
+  }
+  const std::string p = scratch("rt.h5");
+  pack::io::write_h5md(p, a, extra);
+  EXPECT_EQ(pack::io::detect_format(p), pack::io::FileFormat::H5md);
+  std::vector<ExtraColumn> back;
+  const Snapshot b = pack::io::read_snapshot_with_extras(p, back);
+  expect_same_particles(a, b);
+  expect_same_contacts(a, b);
+  EXPECT_EQ(a.metadata, b.metadata);
+  EXPECT_EQ(b.source, p + " frame 0");
+  ASSERT_EQ(back.size(), 2u);
+  // Extras come back sorted by name (HDF5 link order): omega_s, volume.
+  EXPECT_EQ(back[0].name, "omega_s");
+  EXPECT_EQ(back[1].name, "volume");
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_TRUE(same_bits(back[0].values[k], extra[1].values[k]));
+    EXPECT_TRUE(same_bits(back[1].values[k], extra[0].values[k]));
+  }
+  // Without extras requested, the plain reader gives the same snapshot.
+  expect_same_particles(a, pack::io::read_snapshot(p));
+}
+
+TEST(H5md, LayoutFollowsH5md11) {
+  Snapshot s = random_snapshot(5, 12, true);
+  s.metadata["author"] = "Test Author";
+  const std::string p = scratch("layout.h5");
+  pack::io::write_h5md(p, s, {{"volume", std::vector<double>(5, 1.0)}});
+  hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  hid_t h5md = H5Gopen2(f, "/h5md", H5P_DEFAULT);
+  ASSERT_GE(h5md, 0);
+  {
+    hid_t a = H5Aopen(h5md, "version", H5P_DEFAULT);
+    int v[2] = {0, 0};
+    H5Aread(a, H5T_NATIVE_INT, v);
+    EXPECT_EQ(v[0], 1);
+    EXPECT_EQ(v[1], 1);
+    H5Aclose(a);
+  }
+  hid_t author = H5Gopen2(f, "/h5md/author", H5P_DEFAULT);
+  EXPECT_EQ(string_attr(author, "name"), "Test Author");
+  hid_t creator = H5Gopen2(f, "/h5md/creator", H5P_DEFAULT);
+  EXPECT_EQ(string_attr(creator, "name"), "adhesive-packing");
+  EXPECT_FALSE(string_attr(creator, "version").empty());
+  hid_t box = H5Gopen2(f, "/particles/all/box", H5P_DEFAULT);
+  ASSERT_GE(box, 0);
+  {
+    hid_t a = H5Aopen(box, "dimension", H5P_DEFAULT);
+    int dim = 0;
+    H5Aread(a, H5T_NATIVE_INT, &dim);
+    EXPECT_EQ(dim, 3);
+    H5Aclose(a);
+  }
+  EXPECT_EQ(string_attr(box, "boundary", 0), "periodic");
+  EXPECT_EQ(string_attr(box, "boundary", 1), "none");
+  EXPECT_EQ(string_attr(box, "boundary", 2), "periodic");
+  {
+    double edges[3];
+    hid_t d = H5Dopen2(f, "/particles/all/box/edges", H5P_DEFAULT);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges);
+    H5Dclose(d);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(edges[k], s.box.hi[k] - s.box.lo[k]);
+  }
+  using V = std::vector<hsize_t>;
+  EXPECT_EQ(dims_of(f, "/particles/all/position/value"), (V{1, 5, 3}));
+  EXPECT_EQ(dims_of(f, "/particles/all/position/step"), (V{1}));
+  EXPECT_EQ(dims_of(f, "/particles/all/position/time"), (V{1}));
+  EXPECT_EQ(dims_of(f, "/particles/all/velocity/value"), (V{1, 5, 3}));
+  EXPECT_EQ(dims_of(f, "/particles/all/angular_velocity/value"), (V{1, 5, 3}));
+  EXPECT_EQ(dims_of(f, "/particles/all/species/value"), (V{1, 5}));
+  EXPECT_EQ(dims_of(f, "/particles/all/id/value"), (V{1, 5}));
+  EXPECT_EQ(dims_of(f, "/particles/all/radius/value"), (V{1, 5}));
+  EXPECT_EQ(dims_of(f, "/particles/all/radius/step"), (V{1}));  // hard link to position/step
+  EXPECT_EQ(dims_of(f, "/particles/all/volume/value"), (V{1, 5}));
+  EXPECT_EQ(dims_of(f, "/particles/all/box/lo"), (V{3}));
+  EXPECT_EQ(dims_of(f, "/contacts/i"), (V{2}));
+  EXPECT_EQ(dims_of(f, "/contacts/normal_force"), (V{2, 3}));
+  EXPECT_EQ(dims_of(f, "/contacts/flags"), (V{2}));
+  {
+    std::int64_t step = 0;
+    hid_t d = H5Dopen2(f, "/particles/all/position/step", H5P_DEFAULT);
+    H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &step);
+    H5Dclose(d);
+    EXPECT_EQ(step, s.step);
+    hid_t c = H5Gopen2(f, "/contacts", H5P_DEFAULT);
+    hid_t a = H5Aopen(c, "present", H5P_DEFAULT);
+    int present = 0;
+    H5Aread(a, H5T_NATIVE_INT, &present);
+    EXPECT_EQ(present, 1);
+    H5Aclose(a);
+    H5Gclose(c);
+  }
+  hid_t params = H5Gopen2(f, "/parameters", H5P_DEFAULT);
+  EXPECT_EQ(string_attr(params, "mu_f"), "0.1");
+  EXPECT_EQ(string_attr(params, "protocol"), "ballistic deposition, U0 = 0.5 m/s");
+  H5Gclose(params);
+  H5Gclose(box);
+  H5Gclose(creator);
+  H5Gclose(author);
+  H5Gclose(h5md);
+  H5Fclose(f);
+}
+
+TEST(H5md, NoContactListDiffersFromZeroContacts) {
+  Snapshot none = random_snapshot(6, 13, false);
+  const std::string p = scratch("none.h5");
+  pack::io::write_h5md(p, none);
+  const Snapshot a = pack::io::read_snapshot(p);
+  EXPECT_FALSE(a.has_contacts);
+  Snapshot zero = none;
+  zero.has_contacts = true;
+  const std::string q = scratch("zero.h5");
+  pack::io::write_h5md(q, zero);
+  const Snapshot b = pack::io::read_snapshot(q);
+  EXPECT_TRUE(b.has_contacts);
+  EXPECT_TRUE(b.contacts.empty());
+}
+
+TEST(H5md, OptionalArraysAbsentStayAbsent) {
+  Snapshot s = random_snapshot(6, 14, false);
+  s.type.clear();
+  s.velocity.clear();
+  s.angular_velocity.clear();
+  s.metadata.clear();
+  const std::string p = scratch("minimal.h5");
+  pack::io::write_h5md(p, s);
+  const Snapshot b = pack::io::read_snapshot(p);
+  expect_same_particles(s, b);
+  EXPECT_TRUE(b.type.empty());
+  EXPECT_TRUE(b.velocity.empty());
+  EXPECT_TRUE(b.metadata.empty());
+}
+
+TEST(H5md, MissingDatasetIsNamed) {
+  const Snapshot s = random_snapshot(6, 15, true);
+  const std::string p = scratch("broken.h5");
+  pack::io::write_h5md(p, s);
+  delete_link(p, "/particles/all/radius/value");
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_snapshot(p); }),
+                  "broken.h5: dataset /particles/all/radius/value missing");
+  pack::io::write_h5md(p, s, {}, true);
+  delete_link(p, "/particles/all/position/value");
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_snapshot(p); }),
+                  "broken.h5: dataset /particles/all/position/value missing");
+  pack::io::write_h5md(p, s, {}, true);
+  delete_link(p, "/contacts/overlap");
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_snapshot(p); }),
+                  "broken.h5: dataset /contacts/overlap missing");
+  pack::io::write_h5md(p, s, {}, true);
+  delete_link(p, "/particles/all/box/edges");
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_snapshot(p); }),
+                  "broken.h5: dataset /particles/all/box/edges missing");
+  pack::io::write_h5md(p, s, {}, true);
+  delete_link(p, "/h5md");
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_snapshot(p); }),
+                  "broken.h5: not an H5MD file: group /h5md missing");
+}
+
+TEST(H5md, CorruptFileAndInvalidContentAreInputErrors) {
+  const Snapshot s = random_snapshot(200, 16, true);
+  const std::string p = scratch("cut.h5");
+  pack::io::write_h5md(p, s);
+  const std::string bytes = read_text(p);
+  const std::string cut = write_text("cut_half.h5", bytes.substr(0, bytes.size() / 2));
+  const std::string m = message_of([&] { pack::io::read_snapshot(cut); });
+  EXPECT_CONTAINS(m, "cut_half.h5: ");
+  // A particle outside the non-periodic y range is refused with its id and position.
+  Snapshot out = random_snapshot(3, 17, false);
+  out.position[1][1] = out.box.hi[1] + 1;
+  const std::string q = scratch("outside.h5");
+  pack::io::write_h5md(q, out);
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_snapshot(q); }),
+                  "outside.h5 frame 0: particle id 10 at");
+  FrameSelection ts;
+  ts.timestep = 5;
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_snapshot(p, ts); }),
+                  "no frame with timestep 5; timesteps present: 123456789012 (1 frame)");
+}
+
+TEST(H5md, WriteIsAtomicAndRespectsOverwrite) {
+  const Snapshot s = random_snapshot(4, 18, false);
+  const std::string p = write_text("exists.h5", "old");
+  EXPECT_CONTAINS(message_of<pack::OutputError>([&] { pack::io::write_h5md(p, s); }), "exists");
+  EXPECT_EQ(read_text(p), "old");
+  // A refused write (bad extra name) leaves no file and no temporary behind.
+  const std::string q = scratch("never.h5");
+  EXPECT_CONTAINS(message_of([&] { pack::io::write_h5md(q, s, {{"a/b", std::vector<double>(4)}}); }),
+                  "extra array name 'a/b'");
+  EXPECT_FALSE(std::filesystem::exists(q));
+  for (const auto& e : std::filesystem::directory_iterator(scratch_dir()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(H5mdTrajectory, FramesAppendAndReadBackBySelection) {
+  const std::string p = scratch("traj.h5");
+  std::vector<Snapshot> frames;
+  {
+    pack::io::H5mdTrajectoryWriter w(p);
+    for (int f = 0; f < 3; ++f) {
+      Snapshot s = random_snapshot(50, 100 + f, f != 1);  // frame 1 has no contact list
+      s.step = 1000 * f;
+      s.time = 0.25 * f;
+      std::vector<ExtraColumn> extra{{"volume", std::vector<double>(50, 0.5 * f)}};
+      w.append(s, extra);
+      frames.push_back(s);
+    }
+    EXPECT_EQ(w.frames(), 3u);
+    EXPECT_FALSE(std::filesystem::exists(p));  // appears only on close()
+    w.close();
+  }
+  EXPECT_EQ(pack::io::list_timesteps(p), (std::vector<std::int64_t>{0, 1000, 2000}));
+  FrameSelection all;
+  all.all = true;
+  const auto v = pack::io::read_snapshots(p, all);
+  ASSERT_EQ(v.size(), 3u);
+  for (int f = 0; f < 3; ++f) {
+    expect_same_particles(frames[f], v[f]);
+    expect_same_contacts(frames[f], v[f]);
+  }
+  FrameSelection ix;
+  ix.index = -2;
+  EXPECT_EQ(pack::io::read_snapshot(p, ix).step, 1000);
+  FrameSelection ts;
+  ts.timestep = 2000;
+  std::vector<ExtraColumn> extra;
+  const Snapshot last = pack::io::read_snapshot_with_extras(p, extra, ts);
+  EXPECT_EQ(last.time, 0.5);
+  ASSERT_EQ(extra.size(), 1u);
+  EXPECT_EQ(extra[0].values[7], 1.0);
+  hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_EQ(dims_of(f, "/particles/all/position/value"), (std::vector<hsize_t>{3, 50, 3}));
+  H5Fclose(f);
+}
+
+TEST(H5mdTrajectory, MismatchedFrameIsRefusedAndUnclosedWriterLeavesNothing) {
+  const std::string p = scratch("bad_traj.h5");
+  {
+    pack::io::H5mdTrajectoryWriter w(p);
+    w.append(random_snapshot(10, 1, false));
+    EXPECT_CONTAINS(message_of([&] { w.append(random_snapshot(11, 2, false)); }),
+                    "frame 1 (step 123456789012) does not match the first frame: 11 particles instead of 10");
+    Snapshot moved = random_snapshot(10, 3, false);
+    moved.box.hi[0] += 1;
+    EXPECT_CONTAINS(message_of([&] { w.append(moved); }), "the box differs");
+    // No close(): an exception path; the file must not appear.
+  }
+  EXPECT_FALSE(std::filesystem::exists(p));
+  for (const auto& e : std::filesystem::directory_iterator(scratch_dir()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(H5md, DumpToH5mdToDumpKeepsEverything) {
+  // Cross-format round trip: dump -> snapshot -> H5MD -> snapshot -> dump: same bytes.
+  const Snapshot a = pack::io::read_snapshot(data("two_frames.lmp"));
+  const std::string h = scratch("x.h5");
+  pack::io::write_h5md(h, a);
+  const Snapshot b = pack::io::read_snapshot(h);
+  expect_same_particles(a, b);
+  const std::string d1 = scratch("a.dump"), d2 = scratch("b.dump");
+  pack::io::write_lammps_dump(d1, a);
+  pack::io::write_lammps_dump(d2, b);
+  EXPECT_EQ(read_text(d1), read_text(d2));
+}

@@ -1,0 +1,93 @@
+// Free volume on real tessellations (tessellate() with polygons): lattice known answers,
+// the omega_s identity on random polydisperse packings, sampled vs exact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "voronoi/convex_cell.h"
+#include "voronoi/free_volume.h"
+#include "voronoi/tessellation.h"
+#include "voronoi_test_util.h"
+
+using namespace pack;
+using namespace pack::voronoi;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Tessellation tess(const Snapshot& s) {
+  TessellationOptions o;
+  o.polygons = true;
+  return tessellate(s, o);
+}
+
+// SC lattice: every cell is the unit cube, P_> = 1 - 3 (1 - (1+x)^(-1/3)) up to
+// x = 2 sqrt 2 - 1 (see test_free_volume.cpp), and omega = 6/pi - 1.
+TEST(FreeVolumeOnTessellation, SimpleCubicClosedForm) {
+  Snapshot s = testutil::sc(4);
+  Tessellation t = tess(s);
+  OmegaSOptions opt;
+  opt.grid = make_grid(0, 2 * std::sqrt(2.0) - 1, 21, false);
+  OmegaSDistribution d = omega_s_distribution(s, t, {}, opt);
+  ASSERT_EQ(d.n_used, s.size());
+  for (std::size_t k = 0; k < d.grid.size(); ++k)
+    EXPECT_NEAR(d.P_greater[k], 1 - 3 * (1 - std::pow(1 + d.grid[k], -1.0 / 3)), 1e-12) << d.grid[k];
+  EXPECT_NEAR(d.mean, 6 / kPi - 1, 1e-12);
+  EXPECT_NEAR(d.mean_cell_omega, 6 / kPi - 1, 1e-12);
+}
+
+// BCC, FCC, HCP: the tessellation's cells give the same P_> as the cell built from the
+// lattice's planes (truncated octahedron, rhombic and trapezo-rhombic dodecahedron).
+TEST(FreeVolumeOnTessellation, LatticesMatchCellsBuiltFromPlanes) {
+  struct Case {
+    Snapshot s;
+    const char* name;
+  };
+  for (Case c : {Case{testutil::bcc(3), "BCC"}, Case{testutil::fcc(3), "FCC"}, Case{testutil::hcp(3, 2, 2), "HCP"}}) {
+    Tessellation t = tess(c.s);
+    // Cell 0's own faces as half-spaces, rebuilt by clipping.
+    std::vector<HalfSpace> planes;
+    for (std::uint32_t f = t.face_offset[0]; f < t.face_offset[1]; ++f)
+      planes.push_back({t.faces[f].normal, t.faces[f].distance});
+    Tessellation ref = cell_from_half_spaces(planes);
+    EXPECT_NEAR(ref.volume[0], t.volume[0], 1e-12) << c.name;
+    OmegaSOptions opt;
+    opt.grid = make_grid(-0.05, 4, 41, false);
+    OmegaSDistribution d = omega_s_distribution(c.s, t, {}, opt);
+    ASSERT_EQ(d.n_used, c.s.size()) << c.name;
+    for (std::size_t k = 0; k < d.grid.size(); ++k)
+      EXPECT_NEAR(d.P_greater[k], cell_P_greater(ref, 0, 0.5, d.grid[k]), 1e-10) << c.name << " " << d.grid[k];
+    EXPECT_NEAR(d.mean, t.volume[0] / (kPi / 6) - 1, 1e-10) << c.name;
+  }
+}
+
+// Random polydisperse RSA packing: per cell, the faces' solid angles sum to 4 pi, the
+// mean of the exact distribution equals W/V - 1 to 1e-10; sampled agrees within errors.
+TEST(FreeVolumeOnTessellation, IdentityOnRandomPolydisperse) {
+  Snapshot s = testutil::rsa(1500, 0.4, 0.6, 0.3, 9);
+  Tessellation t = tess(s);
+  for (std::size_t i = 0; i < 60; ++i) {
+    double sum = 0;
+    for (std::uint32_t f = t.face_offset[i]; f < t.face_offset[i + 1]; ++f)
+      sum += FaceSolidAngle(t.vertices.data() + t.vertex_offset[f], t.vertex_offset[f + 1] - t.vertex_offset[f],
+                            t.faces[f].normal, t.faces[f].distance)
+                 .total();
+    EXPECT_NEAR(sum, 4 * kPi, 1e-10);
+    const double V = 4.0 / 3 * kPi * std::pow(s.radius[i], 3);
+    EXPECT_NEAR(cell_mean_from_distribution(t, i, s.radius[i]), t.volume[i] / V - 1, 1e-10 * t.volume[i] / V);
+  }
+  OmegaSDistribution ex = omega_s_distribution(s, t, {});
+  EXPECT_EQ(ex.n_used, s.size());
+  EXPECT_NEAR(ex.mean, ex.mean_cell_omega, 1e-10 * (1 + ex.mean));
+  OmegaSOptions so;
+  so.method = OmegaSMethod::Sampled;
+  so.samples = 256;
+  OmegaSDistribution sd = omega_s_distribution(s, t, {}, so);
+  EXPECT_LT(std::abs(sd.mean - ex.mean), 5 * sd.mean_err);
+  for (std::size_t k = 0; k < ex.grid.size(); k += 10)
+    EXPECT_LT(std::abs(sd.P_greater[k] - ex.P_greater[k]), 5 * sd.P_greater_err[k] + 1e-12) << ex.grid[k];
+}
+
+}  // namespace

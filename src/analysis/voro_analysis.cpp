@@ -1,0 +1,313 @@
+#include "analysis/voro_analysis.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/csv.h"
+
+namespace pack::analysis {
+
+Quantities parse_quantities(const std::string& list) {
+  Quantities q;
+  q.volumes = false;
+  std::stringstream ss(list);
+  std::string item;
+  bool any = false;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    any = true;
+    if (item == "volumes") {
+      q.volumes = true;
+    } else if (item == "neighbours" || item == "neighbors") {
+      q.volumes = q.neighbours = true;
+    } else {
+      throw InputError("--compute: unknown quantity '" + item +
+                       "' (expected a comma-separated list of: volumes, neighbours)");
+    }
+  }
+  if (!any) throw InputError("--compute: empty list (expected e.g. volumes,neighbours)");
+  return q;
+}
+
+FrameResult analyze(const Snapshot& s, const AnalysisOptions& opt) {
+  FrameResult r;
+  r.region = resolve_region(s, opt.region);
+  double vp = 0;
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (r.region.inside[k]) vp += s.radius[k] * s.radius[k] * s.radius[k];
+  r.phi_region = 4.0 / 3.0 * std::numbers::pi * vp / r.region.volume;
+  if (opt.what.volumes) {
+    voronoi::TessellationOptions to;
+    to.open = opt.open;
+    to.threads = opt.threads;
+    to.faces = true;
+    auto t0 = std::chrono::steady_clock::now();
+    r.cells = voronoi::tessellate(s, to);
+    r.tessellation_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.has_cells = true;
+    r.cell_stats = voronoi::cell_statistics(s, r.cells, r.region);
+    r.warnings.insert(r.warnings.end(), r.cell_stats.warnings.begin(), r.cell_stats.warnings.end());
+  }
+  return r;
+}
+
+namespace {
+std::string num(double v) { return format_exact(v); }
+std::string num(std::size_t v) { return std::to_string(v); }
+std::string short_num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+std::string cell_flags_text(std::uint8_t f) {
+  std::string s;
+  auto add = [&](const char* w) { s += s.empty() ? w : std::string("|") + w; };
+  if (f & voronoi::kCellEmpty) add("empty");
+  if (f & voronoi::kCellClipped) add("clipped");
+  if (f & voronoi::kCellUnbounded) add("unbounded");
+  if (f & voronoi::kCellCentreOutside) add("centre_outside");
+  return s.empty() ? "ok" : s;
+}
+}  // namespace
+
+std::vector<SummaryField> summary_fields(const Snapshot& s, const FrameResult& r) {
+  std::vector<SummaryField> f;
+  auto text = [&](const std::string& n, const std::string& v) { f.push_back({n, v, false, ""}); };
+  auto number = [&](const std::string& n, const std::string& v, const std::string& unit = "") {
+    f.push_back({n, v, true, unit});
+  };
+  text("file", r.file);
+  number("frame", std::to_string(r.frame));
+  number("step", std::to_string(s.step));
+  number("time", num(s.time), "s");
+  for (const char* key : {"Ad", "mu_f", "w", "r_p", "rho_p", "U0", "seed"}) {
+    auto it = s.metadata.find(key);
+    // Absent keys are empty cells in CSV and null in JSON; seed and numbers stay numbers.
+    bool numeric = true;
+    if (it != s.metadata.end()) {
+      try {
+        s.meta_double(key);
+      } catch (const InputError&) {
+        numeric = false;
+      }
+    }
+    f.push_back({key, it == s.metadata.end() ? "" : it->second, numeric, ""});
+  }
+  number("N_total", num(s.size()));
+  number("N", num(r.region.count));
+  number("z_lo", num(r.region.z_lo), "length");
+  number("z_hi", num(r.region.z_hi), "length");
+  number("region_volume", num(r.region.volume), "length^3");
+  const auto& c = r.cell_stats;
+  number("phi", num(r.phi_region));
+  if (r.has_cells) {
+    number("phi_cells", num(c.phi_cells));
+    number("omega", num(c.omega));
+    number("mean_W", num(c.mean_volume), "length^3");
+    number("std_W", num(c.std_volume), "length^3");
+    number("mean_faces", num(c.mean_faces));
+    number("n_cells", num(c.n_cells));
+    number("n_empty", num(c.n_empty));
+    number("n_clipped", num(c.n_clipped));
+    number("n_unbounded", num(c.n_unbounded));
+    number("n_centre_outside", num(c.n_centre_outside));
+    number("volume_sum_error", num(r.cells.volume_sum_error));
+    number("tessellation_seconds", num(r.tessellation_seconds), "s");
+  }
+  number("n_warnings", num(r.warnings.size()));
+  return f;
+}
+
+std::string summary_text(const Snapshot& s, const FrameResult& r) {
+  std::ostringstream o;
+  o << "snapshot   " << r.file << " frame " << r.frame << " (step " << s.step << ")\n";
+  o << "box        [" << short_num(s.box.lo[0]) << ", " << short_num(s.box.hi[0]) << ") x ["
+    << short_num(s.box.lo[1]) << ", " << short_num(s.box.hi[1]) << ") x [" << short_num(s.box.lo[2])
+    << ", " << short_num(s.box.hi[2]) << "), boundaries " << s.box.boundary_string() << "\n";
+  o << "region     " << r.region.description << ", volume " << short_num(r.region.volume) << "\n";
+  o << "N          " << r.region.count << " in region of " << s.size() << "\n";
+  o << "phi        " << short_num(r.phi_region) << "   (N V_g / region volume)\n";
+  if (r.has_cells) {
+    const auto& c = r.cell_stats;
+    o << "phi_cells  " << short_num(c.phi_cells) << "   (V_g / mean W over " << c.n_cells << " cells)\n";
+    o << "omega      " << short_num(c.omega) << "   ((W_mean - V_g)/V_g)\n";
+    o << "W          mean " << short_num(c.mean_volume) << ", std " << short_num(c.std_volume) << "\n";
+    o << "faces      mean " << short_num(c.mean_faces) << "\n";
+    o << "cells      " << c.n_empty << " empty, " << c.n_clipped << " clipped, " << c.n_unbounded
+      << " unbounded, " << c.n_centre_outside << " centre outside (in region)\n";
+    if (r.cells.volume_sum_error >= 0)
+      o << "check      |sum W - box volume| / box volume = " << short_num(r.cells.volume_sum_error) << "\n";
+    o << "time       tessellation " << short_num(r.tessellation_seconds) << " s\n";
+  }
+  for (const auto& w : r.warnings) o << "warning    " << w << "\n";
+  return o.str();
+}
+
+std::vector<io::ExtraColumn> per_particle_columns(const Snapshot& s, const FrameResult& r) {
+  const std::size_t n = s.size();
+  std::vector<io::ExtraColumn> cols;
+  io::ExtraColumn in_region{"in_region", std::vector<double>(n)};
+  for (std::size_t k = 0; k < n; ++k) in_region.values[k] = r.region.inside[k] ? 1 : 0;
+  cols.push_back(std::move(in_region));
+  if (r.has_cells) {
+    io::ExtraColumn vol{"cell_volume", std::vector<double>(n)}, phi{"local_phi", std::vector<double>(n)},
+        om{"omega", std::vector<double>(n)}, faces{"faces", std::vector<double>(n)},
+        flags{"cell_flags", std::vector<double>(n)};
+    for (std::size_t k = 0; k < n; ++k) {
+      const double vp = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius[k], 3);
+      const double w = r.cells.volume[k];
+      vol.values[k] = w;
+      // Empty cells: local phi undefined -> 0 by convention with flag "empty"; unbounded -> 0 too.
+      phi.values[k] = (w > 0 && std::isfinite(w)) ? vp / w : 0;
+      om.values[k] = std::isfinite(w) ? w / vp - 1 : std::numeric_limits<double>::infinity();
+      faces.values[k] = r.cells.n_faces(k);
+      flags.values[k] = r.cells.status[k];
+    }
+    for (auto* c : {&vol, &phi, &om, &faces, &flags}) cols.push_back(std::move(*c));
+  }
+  return cols;
+}
+
+void write_per_particle(const std::string& path, std::string format, const Snapshot& s,
+                        const FrameResult& r, const std::vector<std::string>& header_comments,
+                        bool overwrite) {
+  if (format.empty()) {
+    auto ends = [&](const char* suf) {
+      const std::string x(suf);
+      return path.size() >= x.size() && path.compare(path.size() - x.size(), x.size(), x) == 0;
+    };
+    if (ends(".csv")) format = "csv";
+    else if (ends(".h5") || ends(".h5md") || ends(".hdf5")) format = "h5";
+    else if (ends(".dump") || ends(".lammpstrj")) format = "dump";
+    else
+      throw InputError("--output " + path +
+                       ": cannot tell the format from the extension (.csv, .h5, .h5md, .dump, "
+                       ".lammpstrj); pass --format csv|h5|dump");
+  }
+  auto cols = per_particle_columns(s, r);
+  if (format == "h5") {
+    io::write_h5md(path, s, cols, overwrite);
+  } else if (format == "dump") {
+    io::write_lammps_dump(path, s, cols, overwrite);
+  } else if (format == "csv") {
+    std::vector<std::string> names = {"id", "type", "x", "y", "z", "radius"};
+    for (const auto& c : cols) names.push_back(c.name);
+    std::vector<std::vector<std::string>> rows(s.size());
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      auto& row = rows[k];
+      row.reserve(names.size());
+      row.push_back(std::to_string(s.id[k]));
+      row.push_back(s.type.empty() ? "1" : std::to_string(s.type[k]));
+      for (int a = 0; a < 3; ++a) row.push_back(num(s.position[k][a]));
+      row.push_back(num(s.radius[k]));
+      for (const auto& c : cols) {
+        if (c.name == "cell_flags") row.push_back(cell_flags_text(static_cast<std::uint8_t>(c.values[k])));
+        else row.push_back(num(c.values[k]));
+      }
+    }
+    io::write_csv(path, names, rows, header_comments, overwrite);
+  } else {
+    throw InputError("--format: unknown format '" + format + "' (expected csv, h5 or dump)");
+  }
+}
+
+void write_neighbours(const std::string& path, const Snapshot& s, const FrameResult& r,
+                      const std::vector<std::string>& header_comments, bool overwrite) {
+  if (!r.has_cells) throw InternalError("write_neighbours without a tessellation");
+  std::vector<std::string> names = {"id_i", "id_j", "area", "h_ij", "nx", "ny", "nz"};
+  std::vector<std::vector<std::string>> rows;
+  rows.reserve(r.cells.faces.size());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    for (std::uint32_t f = r.cells.face_offset[k]; f < r.cells.face_offset[k + 1]; ++f) {
+      const auto& face = r.cells.faces[f];
+      std::string other;
+      if (face.neighbour >= 0) {
+        other = std::to_string(s.id[face.neighbour]);
+      } else {
+        // Wall code kWallFace - (2 axis + side): name it for the reader.
+        const long code = static_cast<long>(voronoi::kWallFace - face.neighbour);
+        static const char* kWall[6] = {"wall_xlo", "wall_xhi", "wall_ylo", "wall_yhi", "wall_zlo", "wall_zhi"};
+        other = (code >= 0 && code < 6) ? kWall[code] : "wall";
+      }
+      rows.push_back({std::to_string(s.id[k]), other, num(face.area), num(face.distance),
+                      num(face.normal[0]), num(face.normal[1]), num(face.normal[2])});
+    }
+  }
+  io::write_csv(path, names, rows, header_comments, overwrite);
+}
+
+namespace {
+std::string json_string(const std::string& v) {
+  std::string o = "\"";
+  for (char ch : v) {
+    if (ch == '"' || ch == '\\') o += '\\';
+    if (static_cast<unsigned char>(ch) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", ch);
+      o += b;
+      continue;
+    }
+    o += ch;
+  }
+  return o + "\"";
+}
+std::string json_value(const SummaryField& f) {
+  if (!f.is_number || f.text.empty()) return f.text.empty() && f.is_number ? "null" : json_string(f.text);
+  // JSON has no inf/nan: spell them as strings so a parser does not choke.
+  if (f.text == "inf" || f.text == "-inf" || f.text == "nan") return json_string(f.text);
+  return f.text;
+}
+}  // namespace
+
+std::string summary_json(const std::vector<std::vector<SummaryField>>& rows) {
+  std::ostringstream o;
+  auto obj = [&](const std::vector<SummaryField>& row) {
+    o << "{";
+    for (std::size_t k = 0; k < row.size(); ++k)
+      o << (k ? ", " : "") << json_string(row[k].name) << ": " << json_value(row[k]);
+    o << "}";
+  };
+  if (rows.size() == 1) {
+    obj(rows[0]);
+  } else {
+    o << "[\n";
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      o << "  ";
+      obj(rows[k]);
+      o << (k + 1 < rows.size() ? ",\n" : "\n");
+    }
+    o << "]";
+  }
+  o << "\n";
+  return o.str();
+}
+
+void write_summaries(const std::string& path, const std::vector<std::vector<SummaryField>>& rows,
+                     const std::vector<std::string>& header_comments, bool overwrite) {
+  if (rows.empty()) throw InternalError("write_summaries with no rows");
+  const bool json = path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+  if (json) {
+    AtomicFile f(path, overwrite);
+    f.stream() << summary_json(rows);
+    f.commit();
+    return;
+  }
+  std::vector<std::string> names;
+  for (const auto& fld : rows[0]) names.push_back(fld.name);
+  std::vector<std::vector<std::string>> table;
+  for (const auto& row : rows) {
+    std::vector<std::string> t;
+    for (const auto& fld : row) t.push_back(fld.text);
+    table.push_back(std::move(t));
+  }
+  io::write_csv(path, names, table, header_comments, overwrite);
+}
+
+}  // namespace pack::analysis

@@ -1,0 +1,84 @@
+// The voro-analyze pipeline as library calls: resolve the region, compute only the
+// quantities asked for, and turn results into summary rows and per-particle columns.
+// tools/voro-analyze/main.cpp only parses options and writes what this returns.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/region.h"
+#include "core/snapshot.h"
+#include "io/snapshot_io.h"
+#include "voronoi/cell_statistics.h"
+#include "voronoi/tessellation.h"
+
+namespace pack::analysis {
+
+/// Quantities voro-analyze can compute; each is computed only when asked.
+struct Quantities {
+  bool volumes = true;     // radical Voronoi cells: W, faces, phi_cells, omega
+  bool neighbours = false; // per-face table (needs volumes)
+};
+
+/// Parses "volumes,neighbours" (comma separated). Throws InputError naming --compute.
+Quantities parse_quantities(const std::string& list);
+
+struct AnalysisOptions {
+  RegionSpec region;
+  Quantities what;
+  voronoi::OpenBoundary open = voronoi::OpenBoundary::Clip;
+  int threads = 1;
+};
+
+/// Everything computed for one frame.
+struct FrameResult {
+  std::string file;   // input path
+  long frame = 0;     // frame index in the file
+  Region region;
+  double phi_region = 0;  // sum of particle volumes in the region / region volume
+  bool has_cells = false;
+  voronoi::Tessellation cells;
+  voronoi::CellStatistics cell_stats;
+  double tessellation_seconds = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Runs the analysis of one snapshot.
+FrameResult analyze(const Snapshot& s, const AnalysisOptions& opt);
+
+/// One named value of the machine-readable summary; `text` is exact (17 digits) for numbers.
+struct SummaryField {
+  std::string name;
+  std::string text;
+  bool is_number = true;
+  std::string unit;  // "" for dimensionless
+};
+
+/// The one-row summary of a frame (column names documented in README "voro-analyze").
+std::vector<SummaryField> summary_fields(const Snapshot& s, const FrameResult& r);
+
+/// Human-readable summary for the terminal.
+std::string summary_text(const Snapshot& s, const FrameResult& r);
+
+/// Per-particle columns (besides id, type, x, y, z, radius): cell volume, local phi,
+/// omega_i, faces, in_region, cell flags. Undefined values (unbounded cells) are written
+/// as +inf only where the flag column says so.
+std::vector<io::ExtraColumn> per_particle_columns(const Snapshot& s, const FrameResult& r);
+
+/// Writes the per-particle table: format from `format` ("csv", "h5", "dump") or, if empty,
+/// from the extension of `path` (.csv, .h5/.h5md, .dump/.lammpstrj).
+void write_per_particle(const std::string& path, std::string format, const Snapshot& s,
+                        const FrameResult& r, const std::vector<std::string>& header_comments,
+                        bool overwrite);
+
+/// Writes the per-face table (id_i, id_j, area, h_ij, normal) as CSV.
+void write_neighbours(const std::string& path, const Snapshot& s, const FrameResult& r,
+                      const std::vector<std::string>& header_comments, bool overwrite);
+
+/// Writes summary rows (one per frame) as CSV or JSON (by extension .json), atomically.
+void write_summaries(const std::string& path, const std::vector<std::vector<SummaryField>>& rows,
+                     const std::vector<std::string>& header_comments, bool overwrite);
+
+/// JSON text of one summary row (an object) or of several (an array).
+std::string summary_json(const std::vector<std::vector<SummaryField>>& rows);
+
+}  // namespace pack::analysis

@@ -1,0 +1,3 @@
+# End-to-end tests of the command-line tools: exit codes, messages, outputs.
+pack_add_test(test_voro_analyze_cli SOURCES test_voro_analyze_cli.cpp cli_helpers.cpp LIBS pack_core)
+add_dependencies(test_voro_analyze_cli voro-analyze)

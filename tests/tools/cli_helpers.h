@@ -1,0 +1,19 @@
+// Running a tool from a test: exit code, stdout and stderr.
+#pragma once
+#include <string>
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs `command` through /bin/sh, capturing stdout and stderr.
+CommandResult run_command(const std::string& command);
+/// A fresh empty directory under the system temp dir.
+std::string fresh_temp_dir(const std::string& name);
+/// Writes `text` to `path`.
+void write_text(const std::string& path, const std::string& text);
+std::string read_text(const std::string& path);
+/// Path of a built tool, e.g. tool_path("voro-analyze").
+std::string tool_path(const std::string& name);

@@ -1,0 +1,142 @@
+// voro-analyze end to end: known answers through the command line, exit codes and
+// messages for bad input, nothing written on failure.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+
+#include "cli_helpers.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Simple cubic lattice of n^3 spheres of radius 0.5 at spacing 1 in a periodic box,
+// as a LAMMPS dump. Known answer (PHYSICS.md table): W = 1, 6 faces, phi = pi/6.
+std::string sc_dump(int n, const std::string& extra_header = "") {
+  std::ostringstream o;
+  o.precision(17);
+  o << "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n" << n * n * n << "\n";
+  o << "ITEM: BOX BOUNDS pp pp pp\n";
+  for (int a = 0; a < 3; ++a) o << "0 " << n << "\n";
+  o << "ITEM: ATOMS id type x y z radius" << extra_header << "\n";
+  int id = 1;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) o << id++ << " 1 " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
+  return o.str();
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  auto p = json.find("\"" + key + "\": ");
+  if (p == std::string::npos) return NAN;
+  return std::stod(json.substr(p + key.size() + 4));
+}
+
+}  // namespace
+
+TEST(VoroAnalyzeCli, SimpleCubicKnownAnswerAsJson) {
+  const std::string dir = fresh_temp_dir("sc");
+  write_text(dir + "/sc.dump", sc_dump(5));
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(json_number(r.out, "phi_cells"), std::numbers::pi / 6, 1e-12);
+  EXPECT_NEAR(json_number(r.out, "phi"), std::numbers::pi / 6, 1e-12);
+  EXPECT_NEAR(json_number(r.out, "mean_W"), 1.0, 1e-12);
+  EXPECT_NEAR(json_number(r.out, "mean_faces"), 6.0, 0);
+  EXPECT_LT(json_number(r.out, "std_W"), 1e-12);  // every cell is the unit cube
+  EXPECT_EQ(json_number(r.out, "N"), 125);
+  EXPECT_EQ(json_number(r.out, "step"), 100);
+  fs::remove_all(dir);
+}
+
+TEST(VoroAnalyzeCli, WritesPerParticleCsvAndSummary) {
+  const std::string dir = fresh_temp_dir("csv");
+  write_text(dir + "/sc.dump", sc_dump(4));
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump -o " + dir +
+                       "/cells.csv --summary " + dir + "/summary.csv --neighbours " + dir + "/faces.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("phi_cells  0.523599"), std::string::npos) << r.out;
+  const std::string cells = read_text(dir + "/cells.csv");
+  EXPECT_NE(cells.find("id,type,x,y,z,radius,in_region,cell_volume,local_phi,omega,faces,cell_flags"),
+            std::string::npos);
+  EXPECT_EQ(std::count(cells.begin(), cells.end(), '\n'), 3 + 1 + 64);  // 3 comment lines, header, 64 rows
+  const std::string faces = read_text(dir + "/faces.csv");
+  EXPECT_EQ(std::count(faces.begin(), faces.end(), '\n'), 3 + 1 + 64 * 6);
+  // Existing outputs are not overwritten without --force, and stay intact.
+  const std::string before = read_text(dir + "/summary.csv");
+  auto again = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --summary " + dir + "/summary.csv");
+  EXPECT_EQ(again.exit_code, 5);
+  EXPECT_NE(again.err.find("--force"), std::string::npos);
+  EXPECT_EQ(read_text(dir + "/summary.csv"), before);
+  fs::remove_all(dir);
+}
+
+TEST(VoroAnalyzeCli, BadInputGivesClearErrorAndNoOutput) {
+  const std::string dir = fresh_temp_dir("bad");
+  // Missing radius column.
+  std::string dump = sc_dump(3);
+  dump.replace(dump.find(" radius\n"), 8, "\n");
+  write_text(dir + "/noradius.dump", dump);
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/noradius.dump -o " + dir + "/out.csv");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("noradius.dump"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("radius"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out.csv"));
+  // Not a dump at all.
+  write_text(dir + "/junk.txt", "hello world\n");
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/junk.txt");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("junk.txt"), std::string::npos);
+  // Missing file.
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/absent.dump");
+  EXPECT_EQ(r.exit_code, 4);
+  // Bad option values.
+  write_text(dir + "/sc.dump", sc_dump(3));
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --compute volumes,bogus");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("unknown quantity 'bogus'"), std::string::npos);
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --region 5");
+  EXPECT_EQ(r.exit_code, 3);
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --no-such-option");
+  EXPECT_EQ(r.exit_code, 2);
+  fs::remove_all(dir);
+}
+
+TEST(VoroAnalyzeCli, HelpListsEveryOptionAndVersionNamesLibraries) {
+  auto r = run_command(tool_path("voro-analyze") + " --help");
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* o : {"--frame", "--timestep", "--all-frames", "--region", "--bulk", "--compute", "--open",
+                        "--threads", "--output", "--format", "--neighbours", "--summary", "--json", "--force",
+                        "--quiet", "--version"})
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+  r = run_command(tool_path("voro-analyze") + " --version");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("CGAL"), std::string::npos);
+}
+
+TEST(VoroAnalyzeCli, BulkRegionOnOpenZBox) {
+  // SC lattice 4x4x8 in a box open along z: top and bottom layers are clipped at the
+  // walls; with --bulk 1.5 only the inner layers (bounded cells of volume 1) count.
+  std::ostringstream o;
+  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n128\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 8\n";
+  o << "ITEM: ATOMS id x y z radius\n";
+  int id = 1;
+  for (int k = 0; k < 8; ++k)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) o << id++ << " " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
+  const std::string dir = fresh_temp_dir("bulk");
+  write_text(dir + "/col.dump", o.str());
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/col.dump --bulk 1.5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_number(r.out, "N"), 96);  // centres 1.5 .. 6.5 of z in [0.75, 7.25)
+  EXPECT_NEAR(json_number(r.out, "mean_W"), 1.0, 1e-12);
+  EXPECT_EQ(json_number(r.out, "n_clipped"), 0);
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/col.dump --open mark --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_number(r.out, "n_unbounded"), 32);
+  EXPECT_NE(r.err.find("unbounded"), std::string::npos);
+  fs::remove_all(dir);
+}

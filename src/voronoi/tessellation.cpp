@@ -33,6 +33,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -96,6 +97,7 @@ struct Prepared {
   std::vector<std::uint32_t> bin_start, bin_items;
   OpenBoundary open = OpenBoundary::Clip;
   bool want_faces = true, want_polygons = false;
+  bool has_open = false;  // some axis is open
 
   int bin_of(int axis, double x) const {
     int b = int(std::floor((x - box.lo[axis]) / length[axis] * nbin[axis]));
@@ -195,6 +197,62 @@ std::uint64_t face_hash(std::uint32_t i, std::uint32_t j, const std::array<int, 
   return forward ? h : std::uint64_t(0) - h;
 }
 
+using PointList = std::vector<std::pair<WPoint, std::uint64_t>>;
+
+/// Every image (with its key) whose position lies inside [rlo, rhi]. Without `mirrors`,
+/// open axes contribute only the particles themselves (the true, unclipped system).
+PointList gather(const Prepared& P, const std::array<double, 3>& rlo,
+                 const std::array<double, 3>& rhi, bool mirrors) {
+  std::array<std::vector<AxisImage>, 3> rows;
+  for (int a = 0; a < 3; ++a) {
+    rows[a] = axis_images(P, a, rlo[a], rhi[a]);
+    if (!mirrors && !P.box.periodic[a])
+      rows[a].erase(std::remove_if(rows[a].begin(), rows[a].end(),
+                                   [](const AxisImage& im) { return im.code != 0; }),
+                    rows[a].end());
+  }
+  PointList pts;
+  for (const AxisImage& ix : rows[0])
+    for (const AxisImage& iy : rows[1])
+      for (const AxisImage& iz : rows[2]) {
+        const std::size_t bin =
+            (std::size_t(iz.real_bin) * P.nbin[1] + iy.real_bin) * P.nbin[0] + ix.real_bin;
+        for (std::uint32_t t = P.bin_start[bin]; t < P.bin_start[bin + 1]; ++t) {
+          const std::uint32_t i = P.bin_items[t];
+          const Vec3& x = P.pos[i];
+          const double px = (ix.reflect ? -x[0] : x[0]) + ix.offset;
+          if (px < rlo[0] || px > rhi[0]) continue;
+          const double py = (iy.reflect ? -x[1] : x[1]) + iy.offset;
+          if (py < rlo[1] || py > rhi[1]) continue;
+          const double pz = (iz.reflect ? -x[2] : x[2]) + iz.offset;
+          if (pz < rlo[2] || pz > rhi[2]) continue;
+          // The unshifted image is the particle itself, bit for bit.
+          Point p = (ix.code == 0 && iy.code == 0 && iz.code == 0) ? Point(x[0], x[1], x[2])
+                                                                   : Point(px, py, pz);
+          pts.emplace_back(WPoint(p, P.weight[i]), pack_key(i, ix.code, iy.code, iz.code));
+        }
+      }
+  return pts;
+}
+
+/// Mark mode: particle i is hidden in the mirrored system, i.e. its cell does not meet
+/// the box. True if it is a vertex of the unmirrored system near it: then its cell lies
+/// beyond an open wall (an open cell), otherwise it is hidden (empty) for real.
+bool visible_without_mirrors(const Prepared& P, std::uint32_t i, double m) {
+  std::array<double, 3> rlo{}, rhi{};
+  for (int a = 0; a < 3; ++a) {
+    rlo[a] = P.pos[i][a] - m;
+    rhi[a] = P.pos[i][a] + m;
+  }
+  PointList pts = gather(P, rlo, rhi, false);
+  Rt T;
+  T.insert(pts.begin(), pts.end());
+  const std::uint64_t self = pack_key(i, 0, 0, 0);
+  for (auto v = T.finite_vertices_begin(); v != T.finite_vertices_end(); ++v)
+    if (v->info() == self) return true;
+  return false;
+}
+
 struct Tet {
   Vec3 c;
   bool ok;    // power sphere proven inside the margin
@@ -219,30 +277,7 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
     rlo[a] = blo[a] - m;
     rhi[a] = bhi[a] + m;
   }
-  // Gather every image inside the region.
-  std::array<std::vector<AxisImage>, 3> rows;
-  for (int a = 0; a < 3; ++a) rows[a] = axis_images(P, a, rlo[a], rhi[a]);
-  std::vector<std::pair<WPoint, std::uint64_t>> pts;
-  for (const AxisImage& ix : rows[0])
-    for (const AxisImage& iy : rows[1])
-      for (const AxisImage& iz : rows[2]) {
-        const std::size_t bin =
-            (std::size_t(iz.real_bin) * P.nbin[1] + iy.real_bin) * P.nbin[0] + ix.real_bin;
-        for (std::uint32_t t = P.bin_start[bin]; t < P.bin_start[bin + 1]; ++t) {
-          const std::uint32_t i = P.bin_items[t];
-          const Vec3& x = P.pos[i];
-          const double px = (ix.reflect ? -x[0] : x[0]) + ix.offset;
-          if (px < rlo[0] || px > rhi[0]) continue;
-          const double py = (iy.reflect ? -x[1] : x[1]) + iy.offset;
-          if (py < rlo[1] || py > rhi[1]) continue;
-          const double pz = (iz.reflect ? -x[2] : x[2]) + iz.offset;
-          if (pz < rlo[2] || pz > rhi[2]) continue;
-          // The unshifted image is the particle itself, bit for bit.
-          Point p = (ix.code == 0 && iy.code == 0 && iz.code == 0) ? Point(x[0], x[1], x[2])
-                                                                   : Point(px, py, pz);
-          pts.emplace_back(WPoint(p, P.weight[i]), pack_key(i, ix.code, iy.code, iz.code));
-        }
-      }
+  std::vector<std::pair<WPoint, std::uint64_t>> pts = gather(P, rlo, rhi, true);
   out.vertices = pts.size();
 
   Rt T;
@@ -279,6 +314,8 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
     Rt::Vertex_handle v = vh[li];
     if (v == Rt::Vertex_handle()) {  // hidden point: empty power cell
       out.status[li] = kCellEmpty;
+      if (P.open == OpenBoundary::Mark && P.has_open && visible_without_mirrors(P, i, m))
+        out.status[li] = kCellUnbounded;  // its cell lies beyond an open wall
       close_cell();
       continue;
     }
@@ -334,6 +371,10 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
         if (!seen) nbs.push_back({w, c, iv, k});
       }
     }
+    // Faces in the order of the neighbour's key (index, then image): independent of the
+    // triangulation's internal order, so every block layout lists faces alike.
+    std::sort(nbs.begin(), nbs.end(),
+              [](const Nb& a, const Nb& b) { return a.w->info() < b.w->info(); });
     const Vec3 xi = P.pos[i];
     const double wi = P.weight[i];
     double volume = 0;
@@ -460,6 +501,7 @@ Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
   P.open = opt.open;
   P.want_faces = opt.faces || opt.polygons;
   P.want_polygons = opt.polygons;
+  P.has_open = !s.box.fully_periodic();
   for (int a = 0; a < 3; ++a) P.length[a] = s.box.length(a);
   P.pos.resize(n);
   P.weight.resize(n);
@@ -638,11 +680,28 @@ Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
       BlockOut& r = results[base + k];
       out.n_vertices_inserted += r.vertices;
       out.max_block_vertices = std::max(out.max_block_vertices, r.vertices);
+      // Failed cells of this job, grouped by a grid of twice the new margin, become
+      // one job per group (one triangulation serves many neighbouring failures).
+      const double m_new = jobs[k].margin * kMarginGrowth;
+      std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> groups;
       for (std::uint32_t i : r.failed) {
+        std::array<std::int64_t, 3> g{};
+        for (int a = 0; a < 3; ++a)
+          g[a] = std::int64_t(std::floor((P.pos[i][a] - s.box.lo[a]) / (2 * m_new)));
+        groups[g].push_back(i);
+      }
+      for (auto& [g, members] : groups) {
         Job j;
-        j.owned = {i};
-        for (int a = 0; a < 3; ++a) j.lo[a] = j.hi[a] = P.pos[i][a];
-        j.margin = jobs[k].margin * kMarginGrowth;
+        j.owned = std::move(members);  // ascending: r.failed is
+        for (int a = 0; a < 3; ++a) {
+          j.lo[a] = kInf;
+          j.hi[a] = -kInf;
+          for (std::uint32_t i : j.owned) {
+            j.lo[a] = std::min(j.lo[a], P.pos[i][a]);
+            j.hi[a] = std::max(j.hi[a], P.pos[i][a]);
+          }
+        }
+        j.margin = m_new;
         retry.push_back(std::move(j));
       }
       std::size_t li = 0;

@@ -98,6 +98,7 @@ struct LammpsDumpReader::Impl {
   std::int64_t prev_step = 0;
   std::uint64_t prev_natoms = 0;
   std::vector<std::string_view> tok;  // scratch
+  std::string units;                   // from the last ITEM: UNITS seen (sticky)
 
   const std::string& path() const { return src.path(); }
 
@@ -158,6 +159,7 @@ struct LammpsDumpReader::Impl {
         h.has_time = true;
       } else if (item == "UNITS") {
         h.units = std::string(trim(header_line(h, "after 'ITEM: UNITS'")));
+        units = h.units;
       } else if (item == "NUMBER OF ATOMS") {
         std::string_view v = trim(header_line(h, "after 'ITEM: NUMBER OF ATOMS'"));
         std::int64_t n = 0;
@@ -330,7 +332,9 @@ struct LammpsDumpReader::Impl {
     s.box = h.box;
     s.step = h.step;
     s.time = h.has_time ? h.time : 0.0;
-    if (!h.units.empty()) s.metadata["units"] = h.units;
+    // LAMMPS writes ITEM: UNITS in the first frame only (dump_modify units yes): the
+    // last one seen applies to the frames after it.
+    if (!units.empty()) s.metadata["units"] = units;
     s.source = path() + " frame " + std::to_string(frames);
     s.id.resize(n);
     s.position.resize(n);

@@ -387,3 +387,11 @@ TEST(DumpReaderErrors, TriclinicAndBadBoundaryFlagsAreRefused) {
   m = read_error("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n1 0\n0 1\n");
   EXPECT_CONTAINS(m, "bad.dump:7: BOX BOUNDS: y bounds '1 0' are not finite numbers with lo < hi");
 }
+
+TEST(DumpReader, UnitsFromTheFirstHeaderApplyToLaterFrames) {
+  // LAMMPS (dump_modify units yes) writes ITEM: UNITS only in the first frame.
+  const std::string p = write_text("units.dump", "ITEM: UNITS\nsi\n" + frame(0, kCols, kAtoms) + frame(1, kCols, kAtoms));
+  EXPECT_EQ(read_snapshot(p).metadata.at("units"), "si");
+  const std::string q = write_text("nounits.dump", frame(0, kCols, kAtoms));
+  EXPECT_EQ(read_snapshot(q).metadata.count("units"), 0u);
+}

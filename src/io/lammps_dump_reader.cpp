@@ -557,7 +557,38 @@ std::vector<Snapshot> read_dump_frames(const std::string& path, const FrameSelec
   std::vector<std::size_t> wanted;
   const bool forward = sel.all || (sel.index && *sel.index >= 0 && !sel.timestep);
   if (!forward) {
-    wanted = resolve_selection(path, sel, dump_timesteps(path));
+    // Frame 0 is parsed while the timesteps are collected: for the common one-frame
+    // snapshot (and whenever frame 0 is the one wanted) the file is then read once,
+    // which matters for gzip, where a second pass means decompressing again. If frame 0
+    // is broken, the plain two-pass path below reports only errors in wanted frames.
+    std::optional<Snapshot> first;
+    std::vector<ExtraColumn> first_extra;
+    std::vector<std::int64_t> steps;
+    {
+      LammpsDumpReader r(path);
+      r.keep_extra_columns(extras != nullptr);
+      Snapshot s0;
+      bool parsed = false;
+      try {
+        parsed = r.next(s0);
+      } catch (const InputError&) {
+        parsed = false;
+      }
+      if (parsed) {
+        steps.push_back(s0.step);
+        while (auto st = r.skip()) steps.push_back(*st);
+        first = std::move(s0);
+        first_extra = r.extra_columns();
+      }
+    }
+    if (!first) steps = dump_timesteps(path);
+    wanted = resolve_selection(path, sel, steps);
+    if (first && wanted.front() == 0) {
+      if (extras) extras->push_back(std::move(first_extra));
+      std::vector<Snapshot> out;
+      out.push_back(std::move(*first));
+      return out;
+    }
   }
   LammpsDumpReader r(path);
   r.keep_extra_columns(extras != nullptr);

@@ -341,3 +341,21 @@ TEST(H5md, DumpToH5mdToDumpKeepsEverything) {
   pack::io::write_lammps_dump(d2, b);
   EXPECT_EQ(read_text(d1), read_text(d2));
 }
+
+TEST(H5md, EmptySnapshotAndSlashInMetadataKeyRoundTrip) {
+  Snapshot s;
+  s.box.hi = {1, 2, 3};
+  s.has_contacts = true;
+  s.metadata["model/normal"] = "jkr";  // registry-style keys contain '/'
+  s.metadata["note"] = "";
+  const std::string p = scratch("empty.h5");
+  pack::io::write_h5md(p, s);
+  const Snapshot b = pack::io::read_snapshot(p);
+  EXPECT_EQ(b.size(), 0u);
+  EXPECT_TRUE(b.has_contacts);
+  EXPECT_EQ(b.metadata, s.metadata);
+  EXPECT_EQ(b.box.hi, s.box.hi);
+  const std::string d = scratch("empty.dump");
+  pack::io::write_lammps_dump(d, s);
+  EXPECT_EQ(pack::io::read_snapshot(d).size(), 0u);
+}

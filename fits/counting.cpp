@@ -53,7 +53,9 @@ double sse(const std::vector<CountPoint>& pts, const std::vector<double>& x, boo
   return s;
 }
 
-const std::vector<Bound> kBounds{{1e-8, 1e8}, {1e-8, 1e8}, {0.0, 10.0}, {1e-8, 1e8},
+// c1 <= 1: g is the fraction of contacts carrying torques (N_T = 3/2 N Z g, seed), so
+// g <= 1 and Z >= 2 (ALP) at any mu_f, Ad.
+const std::vector<Bound> kBounds{{1e-8, 1e8}, {1e-8, 1e8}, {0.0, 1.0}, {1e-8, 1e8},
                                  {1e-3, 100.0}, {1e-8, 1e8}, {1e-3, 100.0}};
 
 FitResult solve_counting(const std::vector<CountPoint>& pts, std::vector<std::vector<double>> starts,
@@ -173,7 +175,7 @@ FitResult adhesion_points(const std::vector<CountPoint>& pts, double k1, double 
                           bool separate, bool joint, const FitOptions& o) {
   std::vector<std::vector<double>> starts;
   const std::vector<double> a1s{0.01, 0.1, 1, 10}, b1s{0.5, 2}, a2s{1, 10, 100},
-      b2s{0.5, 1, 2}, c1s{0.5, 1};
+      b2s{0.5, 1, 2}, c1s{0.5, 0.95};
   for (double a1 : a1s)
     for (double b1 : b1s)
       for (double a2 : a2s)

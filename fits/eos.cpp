@@ -22,10 +22,11 @@ struct EosResidual {
 };
 
 struct EosPoint {
-  double z, omega, sigma;
+  double z, omega, sigma, z_sigma;
 };
 
-FitResult fit_eos_points(const std::vector<EosPoint>& pts, double ad, const FitOptions& o) {
+FitResult fit_eos_points(const std::vector<EosPoint>& pts, double ad, const FitOptions& o,
+                         const std::vector<double>* start = nullptr) {
   FitResult r;
   r.fit = "eos";
   char g[48];
@@ -70,6 +71,7 @@ FitResult fit_eos_points(const std::vector<EosPoint>& pts, double ad, const FitO
   }
   const std::vector<Bound> bounds{{1e-12, 1e6}, {-20.0, 20.0}};
   std::vector<double> x{std::clamp(c0, 1e-6, 1e5), std::clamp(gamma0, -19.0, 19.0)};
+  if (start) x = *start;
   const std::vector<bool> fixed(2, false);
   auto loss = detail::make_loss(o);
   ceres::Problem::Options po;
@@ -94,6 +96,36 @@ FitResult fit_eos_points(const std::vector<EosPoint>& pts, double ad, const FitO
   return r;
 }
 
+// Errors in Z enter through the effective variance sigma^2 = sigma_omega^2 +
+// (d omega/dZ sigma_Z)^2 with d omega/dZ = -gamma omega / Z at the current fit
+// (Orear, Am. J. Phys. 50, 912 (1982)); two re-weighted passes converge it.
+FitResult fit_eos_effective(std::vector<EosPoint> pts, double ad, const FitOptions& o) {
+  bool any_z = false, all_w = !pts.empty();
+  for (const auto& p : pts) {
+    any_z = any_z || p.z_sigma > 0;
+    all_w = all_w && p.sigma > 0;
+  }
+  if (!any_z || !all_w) return fit_eos_points(pts, ad, o);
+  FitOptions quick = o;
+  quick.bootstrap = 0;  // bootstrap only once, on the final weights
+  FitResult r = fit_eos_points(pts, ad, quick);
+  std::vector<double> base;
+  for (const auto& p : pts) base.push_back(p.sigma);
+  for (int pass = 0; pass < 2 && r.converged; ++pass) {
+    const double c = r.value("C"), g = r.value("gamma");
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double slope = g * theory::omega_kernel(pts[i].z, c, g) / pts[i].z;
+      pts[i].sigma = std::hypot(base[i], slope * pts[i].z_sigma);
+    }
+    std::vector<double> start{c, g};
+    FitResult next = fit_eos_points(pts, ad, pass == 1 ? o : quick, &start);
+    if (!next.converged) break;
+    r = next;
+  }
+  r.formula += " (effective variance: Z errors included)";
+  return r;
+}
+
 }  // namespace
 
 FitResult fit_eos(const Dataset& data, const AdGroup& group, const FitOptions& o) {
@@ -102,11 +134,11 @@ FitResult fit_eos(const Dataset& data, const AdGroup& group, const FitOptions& o
   for (std::size_t i : group.index) {
     const auto& d = data.points[i];
     if (d.z > 0)
-      pts.push_back({d.z, d.omega, d.omega_err});
+      pts.push_back({d.z, d.omega, d.omega_err, d.z_err});
     else
       ++dropped;
   }
-  FitResult r = fit_eos_points(pts, group.ad, o);
+  FitResult r = fit_eos_effective(pts, group.ad, o);
   if (dropped)
     r.warnings.push_back(std::to_string(dropped) + " point(s) with Z = 0 left out of the EOS");
   return r;

@@ -31,8 +31,9 @@ class Rng {
 };
 
 /// Bootstrap: refits `n` resamples of the points (indices drawn with replacement) through
-/// `refit`, which returns a result for the subset; the sample standard deviation of each
-/// parameter over the usable refits goes to Parameter::bootstrap_error. Adds a warning
+/// `refit`, which returns a result for the subset; the spread of each parameter over the
+/// converged refits (1.4826 x median absolute deviation, = standard deviation for normal
+/// scatter, robust to a few wild refits) goes to Parameter::bootstrap_error. Adds a warning
 /// when fewer than half the refits were usable.
 void bootstrap(FitResult& r, std::size_t n_points, const FitOptions& options,
                const std::function<FitResult(const std::vector<std::size_t>&)>& refit);

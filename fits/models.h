@@ -69,7 +69,7 @@ FitResult fit_friction(const Dataset& data, const AdGroup& group, bool separate,
 // ---- 4. adhesion function g ----------------------------------------------------------
 
 /// Z = 6 (1 + f1)/(1 + 2 f2 + 3 g(mu, Ad)) on all points, parameters c1, a1, b1, a2, b2
-/// (c1 in [0, 10], a's in [1e-8, 1e8], b's in [1e-3, 100]); k1, k2 held at `k` unless
+/// (c1 in [0, 1] so that Z >= 2, a's in [1e-8, 1e8], b's in [1e-3, 100]); k1, k2 held at `k` unless
 /// `joint`, then fitted with them. `separate` as in fit_friction. Multi-start.
 FitResult fit_adhesion(const Dataset& data, double k1, double k2, bool separate, bool joint,
                        const FitOptions& o);

@@ -69,7 +69,7 @@ void bootstrap(FitResult& r, std::size_t n_points, const FitOptions& options,
   if (options.bootstrap <= 0 || !r.usable || n_points == 0) return;
   Rng rng(options.seed);
   const std::size_t p = r.params.size();
-  std::vector<double> sum(p, 0.0), sum2(p, 0.0);
+  std::vector<std::vector<double>> values(p);
   int used = 0;
   std::vector<std::size_t> idx(n_points);
   for (int b = 0; b < options.bootstrap; ++b) {
@@ -77,16 +77,25 @@ void bootstrap(FitResult& r, std::size_t n_points, const FitOptions& options,
     FitResult rb = refit(idx);
     if (!rb.converged || rb.params.size() != p) continue;
     ++used;
-    for (std::size_t j = 0; j < p; ++j) {
-      sum[j] += rb.params[j].value;
-      sum2[j] += rb.params[j].value * rb.params[j].value;
-    }
+    for (std::size_t j = 0; j < p; ++j) values[j].push_back(rb.params[j].value);
   }
+  // Spread as 1.4826 x median absolute deviation: equal to the standard deviation for a
+  // normal distribution, but not blown up by the few resamples that happen to miss the
+  // informative points (e.g. every small-Ad group) and land far away or on a bound.
+  auto median = [](std::vector<double> v) {
+    const std::size_t m = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + m, v.end());
+    if (v.size() % 2) return v[m];
+    const double hi = v[m];
+    std::nth_element(v.begin(), v.begin() + m - 1, v.end());
+    return 0.5 * (hi + v[m - 1]);
+  };
   if (used >= 2)
     for (std::size_t j = 0; j < p; ++j) {
-      const double mean = sum[j] / used;
-      const double var = std::max(0.0, (sum2[j] - used * mean * mean) / (used - 1));
-      r.params[j].bootstrap_error = std::sqrt(var);
+      const double med = median(values[j]);
+      std::vector<double> dev;
+      for (double v : values[j]) dev.push_back(std::abs(v - med));
+      r.params[j].bootstrap_error = 1.4826 * median(dev);
     }
   if (used * 2 < options.bootstrap)
     r.warnings.push_back("bootstrap: only " + std::to_string(used) + " of " +

@@ -17,7 +17,7 @@ namespace pack::fits {
 /// as figures), so C(0) = 2 sqrt 3 and gamma(0) = 1 by default.
 struct SyntheticTruth {
   theory::FrictionParams friction{10.0, 10.0};
-  theory::AdhesionParams adhesion{1.0, 0.1, 2.0, 10.0, 1.0};
+  theory::AdhesionParams adhesion{0.98, 0.1, 2.0, 10.0, 1.0};
   double c0 = 3.4641016151377545870548926830117;  // 2 sqrt 3
   double dc = 11.8;
   double ad_c = 10.0;

@@ -35,25 +35,14 @@ T friction_function(const T& mu, const T& k) {
   return km / sqrt(T(1.0) + km * km);
 }
 
-/// 1 - (1 + a x)^-b, written through log1p/expm1 so that it stays accurate (and its
-/// derivative finite) when a x is tiny, e.g. mu_f = 1e-5.
+/// 1 - (1 + a x)^-b, written as -expm1(-b log1p(a x)) so that it keeps full relative
+/// accuracy when a x is tiny (mu_f = 1e-5 with small a): the direct form cancels to
+/// ~1e-16 / (a x) relative error. Ceres Jets provide log1p and expm1 (found by ADL).
 template <class T>
 T saturation_factor(const T& x, const T& a, const T& b) {
-  using std::exp;
-  using std::log;
-  // log1p is not provided for every autodiff type; for a x < 1e-8 use the series
-  // ln(1+u) ~ u - u^2/2, whose error (u^3/3) is far below double precision there.
-  const T u = a * x;
-  T l;
-  if (u < T(1e-8)) {
-    l = u - u * u * T(0.5);
-  } else {
-    l = log(T(1.0) + u);
-  }
-  const T e = -b * l;  // ln (1 + a x)^-b
-  // 1 - exp(e) with expm1 accuracy for small |e|: same series argument.
-  if (e > T(-1e-8)) return -(e + e * e * T(0.5));
-  return T(1.0) - exp(e);
+  using std::expm1;
+  using std::log1p;
+  return -expm1(-b * log1p(a * x));
 }
 
 /// g(mu_f, Ad) of the seed (text below Eq. ZmiuAd), in [0, c1].

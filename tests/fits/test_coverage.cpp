@@ -1,0 +1,158 @@
+// Error bars, not only values: with seeded Gaussian noise of known size, each true
+// parameter must lie within 2 standard errors in at least 90 of 100 trials (expected
+// 95.4 for correct errors; a covariance off by a factor 1.5 gives ~82).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "fits/driver.h"
+#include "fits/fit_common.h"
+#include "fits/models.h"
+#include "fits/synthetic.h"
+#include "theory/eos.h"
+
+using namespace pack;
+using namespace pack::fits;
+
+namespace {
+constexpr int kTrials = 100;
+constexpr int kRequired = 90;
+
+struct Tally {
+  std::map<std::string, int> inside;
+  int usable = 0;
+  void add(const FitResult& r, const std::map<std::string, double>& truth) {
+    if (!r.usable) return;
+    ++usable;
+    for (const auto& [name, t] : truth) {
+      const auto& p = r.param(name);
+      if (std::abs(p.value - t) <= 2.0 * p.std_error) ++inside[name];
+    }
+  }
+  void check(const std::map<std::string, double>& truth) const {
+    EXPECT_GE(usable, kRequired);
+    for (const auto& [name, t] : truth) {
+      const int n = inside.count(name) ? inside.at(name) : 0;
+      std::printf("  %-7s truth inside 2 SE in %3d/%d trials (usable %d)\n", name.c_str(), n,
+                  kTrials, usable);
+      EXPECT_GE(n, kRequired) << name << ": truth inside 2 SE in " << n << "/" << kTrials;
+    }
+  }
+};
+}  // namespace
+
+TEST(Coverage, LimitLaw) {
+  const std::map<std::string, double> truth{{"chi0", 0.33}, {"chi1", 0.30}, {"lambda", 0.2}};
+  Tally tally;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Rng rng(1000 + trial);
+    XYPoints p;
+    for (double ad : {0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0}) {
+      p.x.push_back(ad);
+      p.y.push_back(theory::limit_law(ad, 0.33, 0.30, 0.2) + 0.005 * rng.normal());
+      p.sigma.push_back(0.005);
+    }
+    tally.add(fit_limit_law(p, "phi_max", {}), truth);
+  }
+  tally.check(truth);
+}
+
+TEST(Coverage, EosWithPhiNoise) {
+  SyntheticTruth t;
+  const double ad = 8.0;
+  const std::map<std::string, double> truth{{"C", t.c(ad)}, {"gamma", t.gamma(ad)}};
+  Tally tally;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Dataset d = aggregate(synthetic_rows(t, {ad}, log_grid(1e-5, 10.0, 12), 0.003, 0.0, 2000 + trial));
+    tally.add(fit_eos(d, group_by_ad(d).front(), {}), truth);
+  }
+  tally.check(truth);
+}
+
+TEST(Coverage, EosWithPhiAndZNoise) {
+  // Errors in Z enter through the effective variance.
+  SyntheticTruth t;
+  const double ad = 0.96;
+  const std::map<std::string, double> truth{{"C", t.c(ad)}, {"gamma", t.gamma(ad)}};
+  Tally tally;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Dataset d = aggregate(synthetic_rows(t, {ad}, log_grid(1e-5, 10.0, 12), 0.002, 0.03, 2500 + trial));
+    tally.add(fit_eos(d, group_by_ad(d).front(), {}), truth);
+  }
+  tally.check(truth);
+}
+
+TEST(Coverage, FrictionK) {
+  SyntheticTruth t;
+  const std::map<std::string, double> truth{{"k1", 10.0}};
+  Tally tally;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Dataset d = aggregate(synthetic_rows(t, {0.0}, log_grid(1e-5, 10.0, 15), 0.0, 0.03, 3000 + trial));
+    tally.add(fit_friction(d, group_by_ad(d).front(), false, {}), truth);
+  }
+  tally.check(truth);
+}
+
+TEST(Coverage, AdhesionG) {
+  SyntheticTruth t;
+  const std::map<std::string, double> truth{{"c1", t.adhesion.c1}, {"a1", t.adhesion.a1},
+                                            {"b1", t.adhesion.b1}, {"a2", t.adhesion.a2},
+                                            {"b2", t.adhesion.b2}};
+  Tally tally;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Dataset d = aggregate(synthetic_rows(t, {0.0, 0.05, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 48.0, 100.0},
+                                         log_grid(1e-5, 10.0, 15), 0.0, 0.01, 4000 + trial));
+    tally.add(fit_adhesion(d, 10.0, 10.0, false, false, {}), truth);
+  }
+  tally.check(truth);
+}
+
+TEST(Coverage, Collapse) {
+  SyntheticTruth t;
+  const std::map<std::string, double> truth{{"q", 0.9}, {"gamma", 1.3}, {"y0", 5.0}, {"beta", 0.8}};
+  Tally tally;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    auto c = synthetic_distributions(t, 8.0, {1e-4, 1e-2, 0.1, 1.0, 10.0}, 0.9, 1.3, 5.0, 0.8, 30,
+                                     3.0, 0.005, 5000 + trial);
+    tally.add(fit_collapse(c, {}), truth);
+  }
+  tally.check(truth);
+}
+
+TEST(Bootstrap, AgreesWithCovarianceErrors) {
+  // For a well-conditioned linear-ish problem the bootstrap spread and the covariance
+  // error estimate the same thing: agree within a factor 1.6.
+  Rng rng(77);
+  XYPoints p;
+  for (int i = 0; i < 40; ++i) {
+    const double ad = 50.0 * i / 39.0;
+    p.x.push_back(ad);
+    p.y.push_back(theory::limit_law(ad, 0.33, 0.30, 0.2) + 0.005 * rng.normal());
+    p.sigma.push_back(0.005);
+  }
+  FitOptions o;
+  o.bootstrap = 300;
+  FitResult r = fit_limit_law(p, "phi_max", o);
+  ASSERT_TRUE(r.usable);
+  for (const auto& q : r.params) {
+    ASSERT_GT(q.bootstrap_error, 0) << q.name;
+    EXPECT_LT(q.bootstrap_error / q.std_error, 1.6) << q.name;
+    EXPECT_GT(q.bootstrap_error / q.std_error, 1 / 1.6) << q.name;
+  }
+}
+
+TEST(RobustLoss, OutlierPullsLeastSquaresButNotCauchy) {
+  SyntheticTruth t;
+  Dataset d = aggregate(synthetic_rows(t, {8.0}, log_grid(1e-5, 10.0, 15), 0.002, 0.0, 99));
+  d.points[7].phi *= 0.7;  // one gross outlier
+  d.points[7].omega = 1.0 / d.points[7].phi - 1.0;
+  FitOptions robust;
+  robust.loss = Loss::kCauchy;
+  robust.loss_scale = 2.0;
+  const auto g = group_by_ad(d).front();
+  FitResult plain = fit_eos(d, g, {}), cauchy = fit_eos(d, g, robust);
+  const double truth = t.gamma(8.0);
+  EXPECT_LT(std::abs(cauchy.value("gamma") - truth), 0.3 * std::abs(plain.value("gamma") - truth));
+}

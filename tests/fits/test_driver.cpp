@@ -1,0 +1,124 @@
+// Driver outputs: JSON / CSV files written atomically, selection, prediction errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "fits/driver.h"
+#include "fits/fit_common.h"
+#include "fits/plot.h"
+#include "fits/report.h"
+#include "fits/synthetic.h"
+#include "io/csv.h"
+
+using namespace pack;
+using namespace pack::fits;
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string tmp(const std::string& name) {
+  const std::string p = testing::TempDir() + "/fitsdrv_" + name;
+  fs::remove_all(p);
+  return p;
+}
+Dataset sample(std::uint64_t seed) {
+  SyntheticTruth t;
+  return aggregate(synthetic_rows(t, {0.05, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 10), 0.003,
+                                  0.05, seed));
+}
+}  // namespace
+
+TEST(Selection, ParsesListsAndRejectsUnknown) {
+  auto s = parse_selection("eos,k");
+  EXPECT_TRUE(s.eos && s.k);
+  EXPECT_FALSE(s.limits || s.g || s.collapse);
+  EXPECT_THROW(parse_selection("eos,bogus"), InputError);
+  EXPECT_THROW(parse_loss("l3", "--loss"), InputError);
+}
+
+TEST(Driver, SelectionRunsOnlyThoseFits) {
+  DriverOptions o;
+  o.select = parse_selection("eos");
+  FitReport rep = run_fits(sample(1), {}, o);
+  EXPECT_TRUE(rep.limits.empty());
+  EXPECT_FALSE(rep.k || rep.g);
+  EXPECT_EQ(rep.eos.size(), 4u);
+}
+
+TEST(Driver, JsonAndCsvOutputs) {
+  Dataset d = sample(2);
+  FitReport rep = run_fits(d, {}, DriverOptions{});
+  RunInfo info;
+  info.version = "test";
+  info.command_line = "fit-eos x.csv";
+  const std::string j = tmp("out.json"), c = tmp("out.csv"), r = tmp("res.csv");
+  write_json(j, info, d, rep, false);
+  write_params_csv(c, info, rep, false);
+  write_residuals_csv(r, info, rep, false);
+  const std::string js = slurp(j);
+  EXPECT_EQ(js.find("nan"), std::string::npos);
+  EXPECT_NE(js.find("\"fit\": \"limit/phi_max\""), std::string::npos);
+  EXPECT_NE(js.find("\"covariance\""), std::string::npos);
+  EXPECT_NE(js.find("\"swm_check\""), std::string::npos);
+  auto t = io::read_csv(c);
+  ASSERT_TRUE(t.column("std_error"));
+  // 3 limit laws x 3 + 4 EOS x 2 + k 1 + g 6 rows.
+  EXPECT_EQ(t.rows.size(), 9u + 8u + 1u + 6u);
+  auto rr = io::read_csv(r);
+  EXPECT_GT(rr.rows.size(), 40u);
+  // Existing outputs are not overwritten without --force.
+  EXPECT_THROW(write_json(j, info, d, rep, false), OutputError);
+  EXPECT_NO_THROW(write_json(j, info, d, rep, true));
+}
+
+TEST(Predict, PropagatedErrorsCoverTheTruth) {
+  // Over 40 noisy datasets, the true Z and phi lie within 2 propagated standard errors of
+  // the prediction in most cases (expected ~95%; require 80% for the nonlinear chain).
+  SyntheticTruth t;
+  int inside_z = 0, inside_phi = 0, n = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Dataset d = aggregate(synthetic_rows(t, {0.0, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 12),
+                                         0.003, 0.03, 600 + trial));
+    FitReport rep = run_fits(d, {}, DriverOptions{});
+    FittedModel m(rep);
+    for (double mu : {1e-3, 0.05, 1.0})
+      for (double ad : {0.96, 8.0}) {
+        auto p = m.predict(mu, ad);
+        ASSERT_GT(p.z_err, 0);
+        ASSERT_GT(p.phi_err, 0);
+        inside_z += std::abs(p.z - t.z(mu, ad)) <= 2 * p.z_err;
+        inside_phi += std::abs(p.phi - t.phi(mu, ad)) <= 2 * p.phi_err;
+        ++n;
+      }
+  }
+  EXPECT_GE(inside_z, 0.8 * n) << inside_z << "/" << n;
+  EXPECT_GE(inside_phi, 0.8 * n) << inside_phi << "/" << n;
+}
+
+TEST(Plot, ScriptsAndDataWrittenAndRendered) {
+  Dataset d = sample(3);
+  FitReport rep = run_fits(d, {}, DriverOptions{});
+  FittedModel m(rep);
+  const std::string dir = tmp("plots");
+  auto files = write_plots(dir, d, rep, &m, false, false);
+  for (const char* f : {"data.dat", "model.dat", "limits.dat", "eos.dat", "swm.dat",
+                        "states.dat", "fig1a_phi_mu.gp", "fig1b_z_mu.gp", "fig1c_phi_limits.gp",
+                        "fig1d_z_limits.gp", "fig2a_phase.gp", "fig2b_omega_z.gp"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+  EXPECT_NE(slurp(dir + "/states.dat").find("ALP 2 0.125"), std::string::npos);
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
+  files = write_plots(dir, d, rep, &m, true, true);
+  for (const char* f : {"fig1a_phi_mu", "fig2b_omega_z"}) {
+    EXPECT_GT(fs::file_size(fs::path(dir) / (std::string(f) + ".png")), 1000u) << f;
+    EXPECT_NE(slurp(dir + "/" + f + ".svg").find("<svg"), std::string::npos) << f;
+  }
+}

@@ -103,8 +103,8 @@ FaceSolidAngle::FaceSolidAngle(const Vec3* v, std::size_t n, const Vec3& normal,
       dmin2 = std::min(dmin2, cx * cx + cy * cy);
     }
     double cross = a[0] * b[1] - a[1] * b[0];
-    const double ra = std::hypot(a[0], a[1]), rb = std::hypot(b[0], b[1]);
-    if (std::abs(cross) <= tol::kFanDegenerateRelative * ra * rb) continue;
+    const double ra2 = a[0] * a[0] + a[1] * a[1], rb2 = b[0] * b[0] + b[1] * b[1];
+    if (cross * cross <= tol::kFanDegenerateRelative * tol::kFanDegenerateRelative * ra2 * rb2) continue;
     Edge e;
     e.sign = 1;
     if (cross < 0) {
@@ -117,13 +117,15 @@ FaceSolidAngle::FaceSolidAngle(const Vec3* v, std::size_t n, const Vec3& normal,
     const double tx = ex / len, ty = ey / len;
     e.d = cross / len;  // F to the line ab
     // Polar angle measured from the perpendicular foot, positive towards t.
-    e.phi_a = std::atan2(a[0] * tx + a[1] * ty, e.d);
-    e.phi_b = std::atan2(b[0] * tx + b[1] * ty, e.d);
-    e.ra = std::hypot(a[0], a[1]);
-    e.rb = std::hypot(b[0], b[1]);
-    const double k = h / std::sqrt(h * h + e.d * e.d);
-    e.asin_a = std::asin(k * std::sin(e.phi_a));
-    e.asin_b = std::asin(k * std::sin(e.phi_b));
+    const double ta = a[0] * tx + a[1] * ty, tb = b[0] * tx + b[1] * ty;
+    e.phi_a = std::atan2(ta, e.d);
+    e.phi_b = std::atan2(tb, e.d);
+    e.ra = std::sqrt(e.d * e.d + ta * ta);
+    e.rb = std::sqrt(e.d * e.d + tb * tb);
+    e.k = h / std::sqrt(h * h + e.d * e.d);
+    // sin(phi_a) = ta / ra: no trigonometric call needed.
+    e.asin_a = std::asin(e.k * ta / e.ra);
+    e.asin_b = std::asin(e.k * tb / e.rb);
     // Whole triangle (R -> infinity), PHYSICS.md: dphi - [arcsin(h sin phi / sqrt(h^2+d^2))].
     e.full = (e.phi_b - e.phi_a) - (e.asin_b - e.asin_a);
     total_ += e.sign * e.full;
@@ -140,53 +142,57 @@ FaceSolidAngle::FaceSolidAngle(const Vec3* v, std::size_t n, const Vec3& normal,
   l_min_ = foot_inside ? h : std::sqrt(h * h + dmin2);
 }
 
-double FaceSolidAngle::within(double R) const {
+double FaceSolidAngle::within(double R) const { return evaluate(R, nullptr); }
+
+double FaceSolidAngle::within_rate(double R) const {
+  double rate = 0;
+  evaluate(R, &rate);
+  return rate;
+}
+
+double FaceSolidAngle::evaluate(double R, double* rate) const {
+  if (rate) *rate = 0;
   if (!(R > 0)) return 0;
-  const double cap = std::isinf(R) ? 1.0 : cap_fraction(h_, R);
+  const bool inf = std::isinf(R);
+  const double cap = inf ? 1.0 : cap_fraction(h_, R);
   double sum = 0;
+  double arc = 0;  // signed polar measure of the circle rho = R inside the polygon
   for (const Edge& e : edges_) {
-    double c;
+    double c, m;
     if (R >= std::max(e.ra, e.rb)) {
       c = e.full;  // triangle entirely inside the disk
+      m = 0;
     } else if (R <= e.d) {
-      c = (e.phi_b - e.phi_a) * cap;  // disk entirely inside the edge's half-plane
+      m = e.phi_b - e.phi_a;  // disk entirely inside the edge's half-plane
+      c = m * cap;
     } else {
       // Edge line meets the circle at phi = +-acos(d/R): edge-bounded inside, arc outside.
-      const double ps = std::acos(e.d / R);
-      const double lo = std::max(e.phi_a, -ps), hi = std::min(e.phi_b, ps);
+      // sin(acos(c)) = sqrt(1 - c^2), so one acos and at most one asin per edge.
+      const double cr = e.d / R;
+      const double ps = std::acos(cr);
+      const bool clip_lo = -ps > e.phi_a, clip_hi = ps < e.phi_b;
+      const double lo = clip_lo ? -ps : e.phi_a, hi = clip_hi ? ps : e.phi_b;
       if (lo < hi) {
-        const double k = h_ / std::sqrt(h_ * h_ + e.d * e.d);
-        const double as_lo = lo == e.phi_a ? e.asin_a : std::asin(k * std::sin(lo));
-        const double as_hi = hi == e.phi_b ? e.asin_b : std::asin(k * std::sin(hi));
-        c = (hi - lo) - (as_hi - as_lo) + ((e.phi_b - e.phi_a) - (hi - lo)) * cap;
+        const double as_ps = (clip_lo || clip_hi) ? std::asin(e.k * std::sqrt(std::max(0.0, 1 - cr * cr))) : 0.0;
+        const double as_lo = clip_lo ? -as_ps : e.asin_a;
+        const double as_hi = clip_hi ? as_ps : e.asin_b;
+        m = (e.phi_b - e.phi_a) - (hi - lo);
+        c = (hi - lo) - (as_hi - as_lo) + m * cap;
       } else {
-        c = (e.phi_b - e.phi_a) * cap;
+        m = e.phi_b - e.phi_a;
+        c = m * cap;
       }
     }
     sum += e.sign * c;
-  }
-  return sum;
-}
-
-double FaceSolidAngle::within_rate(double R) const {
-  if (!(R > 0) || std::isinf(R)) return 0;
-  double arc = 0;  // signed polar measure of the circle rho = R inside the polygon
-  for (const Edge& e : edges_) {
-    double m;
-    if (R >= std::max(e.ra, e.rb)) {
-      m = 0;
-    } else if (R <= e.d) {
-      m = e.phi_b - e.phi_a;
-    } else {
-      const double ps = std::acos(e.d / R);
-      const double lo = std::max(e.phi_a, -ps), hi = std::min(e.phi_b, ps);
-      m = (e.phi_b - e.phi_a) - std::max(0.0, hi - lo);
-    }
     arc += e.sign * m;
   }
-  const double s2 = h_ * h_ + R * R;
-  // d/dR of dphi (1 - h / sqrt(h^2 + R^2)) = dphi h R / (h^2 + R^2)^(3/2).
-  return arc * h_ * R / (s2 * std::sqrt(s2));
+  if (rate && !inf) {
+    const double s2 = h_ * h_ + R * R;
+    // d/dR of dphi (1 - h / sqrt(h^2 + R^2)) = dphi h R / (h^2 + R^2)^(3/2); the
+    // edge-bounded parts do not depend on R (their limits move continuously).
+    *rate = arc * h_ * R / (s2 * std::sqrt(s2));
+  }
+  return sum;
 }
 
 std::vector<double> FaceSolidAngle::breakpoints() const {
@@ -205,8 +211,15 @@ double FaceSolidAngle::moment(double p) const {
   // Triangle (F, a, b): int dphi int_0^{rho_e} h (h^2 + rho^2)^((p-3)/2) rho drho with
   // rho_e = d / cos(phi); in u = tan(phi) (smooth, bounded range):
   //   int du / (1 + u^2) * h / (p - 1) [ (h^2 + d^2 (1 + u^2))^((p-1)/2) - h^(p-1) ].
-  const Gauss& g = gauss32();
   double sum = 0;
+  if (p == 3) {
+    // Closed form: the integrand in u is h d^2 / 2, so the integral is h times the
+    // triangle's area d^2 (tan phi_b - tan phi_a) / 2 (pyramid volume x 3).
+    for (const Edge& e : edges_) sum += e.sign * 0.5 * h_ * e.d * e.d * (std::tan(e.phi_b) - std::tan(e.phi_a));
+    return sum;
+  }
+  const Gauss& g = gauss32();
+  const double hp1 = std::pow(h_, p - 1);
   for (const Edge& e : edges_) {
     const double ua = std::tan(e.phi_a), ub = std::tan(e.phi_b);
     const double mid = 0.5 * (ua + ub), half = 0.5 * (ub - ua);
@@ -217,8 +230,10 @@ double FaceSolidAngle::moment(double p) const {
       double inner;
       if (std::abs(p - 1) < 1e-12)
         inner = h_ * 0.5 * std::log(s2 / (h_ * h_));
+      else if (p == 6)  // (s2)^(5/2) without pow (per-particle variance, the common case)
+        inner = h_ / 5 * (s2 * s2 * std::sqrt(s2) - hp1);
       else
-        inner = h_ / (p - 1) * (std::pow(s2, 0.5 * (p - 1)) - std::pow(h_, p - 1));
+        inner = h_ / (p - 1) * (std::pow(s2, 0.5 * (p - 1)) - hp1);
       acc += g.w[q] * inner / (1 + u * u);
     }
     sum += e.sign * acc * half;
@@ -319,11 +334,13 @@ void cell_survival(const std::vector<FaceSolidAngle>& k, double r, double x, dou
     if (L >= f.l_max()) continue;
     const double h = f.h();
     const double rho = std::sqrt(std::max(0.0, L * L - h * h));
-    S += f.total() - f.within(rho);
     if (dens) {
       // -dS/dx = within_rate(rho) drho/dL dL/dx, drho/dL = L / rho, dL/dx = L / (3 (1 + x)).
-      const double rate = f.within_rate(rho);
+      double rate;
+      S += f.total() - f.within_and_rate(rho, rate);
       if (rho > 0) *dens += rate * L * L / (rho * 3 * (1 + x));
+    } else {
+      S += f.total() - f.within(rho);
     }
   }
   S /= kFourPi;

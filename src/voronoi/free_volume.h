@@ -32,6 +32,8 @@ class FaceSolidAngle {
   double within(double R) const;
   /// d within(R) / dR (sr per length).
   double within_rate(double R) const;
+  /// Both at once (one pass over the edges).
+  double within_and_rate(double R, double& rate) const { return evaluate(R, &rate); }
   /// Solid angle of the whole face (sr).
   double total() const { return total_; }
   double h() const { return h_; }
@@ -51,9 +53,11 @@ class FaceSolidAngle {
     double d;       // distance from F to the edge line (> 0)
     double phi_a, phi_b;  // polar angles from the perpendicular foot, phi_a < phi_b
     double ra, rb;        // |a - F|, |b - F| (after ordering)
+    double k;             // h / sqrt(h^2 + d^2)
     double asin_a, asin_b;  // arcsin(h sin(phi) / sqrt(h^2 + d^2)) at phi_a, phi_b
     double full;            // the triangle's whole solid angle (unsigned)
   };
+  double evaluate(double R, double* rate) const;
   double h_;
   double total_ = 0;
   double l_max_ = 0, l_min_ = 0;

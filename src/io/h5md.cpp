@@ -137,6 +137,14 @@ void write_dataset(const std::string& path, hid_t parent, const std::string& nam
     write_fail(path, "cannot write dataset '" + name + "'");
 }
 
+/// H5MD units module: a string attribute "unit" on a dataset (written only when the
+/// snapshot is in SI units, see WriterCore::si).
+void unit_attr(const std::string& path, hid_t parent, const std::string& dataset, const char* unit) {
+  Hid d(H5Dopen2(parent, dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) write_fail(path, "cannot open dataset '" + dataset + "'");
+  attr_string(path, d, "unit", unit);
+}
+
 /// One time-dependent H5MD element under construction: `value` [T][frame dims...].
 /// Datasets are chunked with an unlimited first dimension when the file is a
 /// trajectory, contiguous [1][...] otherwise (fastest for one frame).
@@ -189,7 +197,8 @@ void write_row(const std::string& path, const std::string& what, hid_t dset, hid
     write_fail(path, "cannot write '" + what + "'");
 }
 
-void write_contacts(const std::string& path, hid_t parent, const std::string& name, const Snapshot& s) {
+void write_contacts(const std::string& path, hid_t parent, const std::string& name, const Snapshot& s,
+                    bool si) {
   Hid g = make_group(path, parent, name);
   attr_numbers<int>(path, g, "present", H5T_NATIVE_INT, {1}, true);
   attr_numbers<std::int64_t>(path, g, "step", H5T_NATIVE_INT64, {s.step}, true);
@@ -221,6 +230,14 @@ void write_contacts(const std::string& path, hid_t parent, const std::string& na
   write_dataset(path, g, "overlap", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, d1, ov.data());
   write_dataset(path, g, "contact_radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, d1, a.data());
   write_dataset(path, g, "flags", H5T_STD_U32LE, H5T_NATIVE_UINT32, d1, fl.data());
+  if (si) {
+    unit_attr(path, g, "normal_force", "N");
+    unit_attr(path, g, "tangential_force", "N");
+    unit_attr(path, g, "rolling_torque", "N m");
+    unit_attr(path, g, "twisting_torque", "N m");
+    unit_attr(path, g, "overlap", "m");
+    unit_attr(path, g, "contact_radius", "m");
+  }
 }
 
 const std::set<std::string>& standard_elements() {
@@ -272,6 +289,7 @@ struct WriterCore {
   std::vector<std::string> extra_names;
   Hid contacts_group;  // /contacts for trajectories
   bool closed = false;
+  bool si = true;  // write H5MD "unit" attributes
 
   WriterCore(const std::string& p, bool overwrite, bool traj)
       : path(p), file(p, overwrite), trajectory(traj) {}
@@ -284,6 +302,9 @@ struct WriterCore {
   }
 
   void write_static(const Snapshot& s) {
+    // Snapshots are SI unless they say otherwise (e.g. read from an 'lj' LAMMPS dump).
+    auto u = s.metadata.find("units");
+    si = u == s.metadata.end() || u->second == "si";
     // /h5md: H5MD 1.1 root metadata.
     {
       Hid h5md = make_group(path, fid, "h5md");
@@ -309,20 +330,24 @@ struct WriterCore {
       // the upper one, because lo + (hi - lo) need not round back to hi bit for bit.
       write_dataset(path, boxg, "lo", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, s.box.lo.data());
       write_dataset(path, boxg, "hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, s.box.hi.data());
+      if (si)
+        for (const char* d : {"edges", "lo", "hi"}) unit_attr(path, boxg, d, "m");
     }
     auto element = [&](const std::string& name, hid_t file_type, hid_t mem_type,
-                       std::vector<hsize_t> frame_dims) {
+                       std::vector<hsize_t> frame_dims, const char* unit = nullptr) {
       Hid g = make_group(path, all, name);
       ElementWriter e;
       e.name = name;
       e.mem_type = mem_type;
       e.frame_dims = frame_dims;
       e.value = create_value(path, g, "value", file_type, frame_dims, trajectory);
+      if (si && unit) attr_string(path, e.value, "unit", unit);
       if (elements.empty()) {
         // position owns step and time; the other elements hard-link to them (H5MD
         // allows shared step/time, and it keeps them consistent by construction).
         step_ds = create_value(path, g, "step", H5T_STD_I64LE, {}, trajectory);
         time_ds = create_value(path, g, "time", H5T_IEEE_F64LE, {}, trajectory);
+        if (si) attr_string(path, time_ds, "unit", "s");
       } else {
         const std::string pos = std::string(kAll) + "/position/";
         if (H5Lcreate_hard(fid, (pos + "step").c_str(), g, "step", H5P_DEFAULT, H5P_DEFAULT) < 0 ||
@@ -332,12 +357,12 @@ struct WriterCore {
       elements.push_back(std::move(e));
     };
     const hsize_t nn = n;
-    element("position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn, 3});
+    element("position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn, 3}, "m");
     element("id", H5T_STD_I64LE, H5T_NATIVE_INT64, {nn});
-    element("radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn});
+    element("radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn}, "m");
     if (has_type) element("species", H5T_STD_I32LE, H5T_NATIVE_INT, {nn});
-    if (has_vel) element("velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn, 3});
-    if (has_omega) element("angular_velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn, 3});
+    if (has_vel) element("velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn, 3}, "m s-1");
+    if (has_omega) element("angular_velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn, 3}, "rad s-1");
     for (auto& e : extra_names) element(e, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nn});
 
     Hid params = make_group(path, fid, "parameters");
@@ -398,8 +423,8 @@ struct WriterCore {
     write_row(path, "position/step", step_ds, H5T_NATIVE_INT64, {}, t, &step);
     write_row(path, "position/time", time_ds, H5T_NATIVE_DOUBLE, {}, t, &s.time);
     if (s.has_contacts) {
-      if (trajectory) write_contacts(path, contacts_group, "frame_" + std::to_string(frames), s);
-      else write_contacts(path, fid, "contacts", s);
+      if (trajectory) write_contacts(path, contacts_group, "frame_" + std::to_string(frames), s, si);
+      else write_contacts(path, fid, "contacts", s, si);
     }
     ++frames;
   }

@@ -170,6 +170,21 @@ TEST(H5md, LayoutFollowsH5md11) {
     H5Aclose(a);
     H5Gclose(c);
   }
+  {
+    // H5MD units module: SI snapshot (no "units" metadata) gets unit attributes.
+    hid_t d = H5Dopen2(f, "/particles/all/position/value", H5P_DEFAULT);
+    EXPECT_EQ(string_attr(d, "unit"), "m");
+    H5Dclose(d);
+    d = H5Dopen2(f, "/particles/all/velocity/value", H5P_DEFAULT);
+    EXPECT_EQ(string_attr(d, "unit"), "m s-1");
+    H5Dclose(d);
+    d = H5Dopen2(f, "/particles/all/position/time", H5P_DEFAULT);
+    EXPECT_EQ(string_attr(d, "unit"), "s");
+    H5Dclose(d);
+    d = H5Dopen2(f, "/contacts/rolling_torque", H5P_DEFAULT);
+    EXPECT_EQ(string_attr(d, "unit"), "N m");
+    H5Dclose(d);
+  }
   hid_t params = H5Gopen2(f, "/parameters", H5P_DEFAULT);
   EXPECT_EQ(string_attr(params, "mu_f"), "0.1");
   EXPECT_EQ(string_attr(params, "protocol"), "ballistic deposition, U0 = 0.5 m/s");
@@ -179,6 +194,19 @@ TEST(H5md, LayoutFollowsH5md11) {
   H5Gclose(author);
   H5Gclose(h5md);
   H5Fclose(f);
+}
+
+TEST(H5md, NoUnitAttributesForNonSiSnapshots) {
+  Snapshot s = random_snapshot(3, 19, false);
+  s.metadata["units"] = "lj";  // e.g. converted from an lj LAMMPS dump
+  const std::string p = scratch("lj.h5");
+  pack::io::write_h5md(p, s);
+  hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t d = H5Dopen2(f, "/particles/all/position/value", H5P_DEFAULT);
+  EXPECT_EQ(H5Aexists(d, "unit"), 0);
+  H5Dclose(d);
+  H5Fclose(f);
+  EXPECT_EQ(pack::io::read_snapshot(p).metadata.at("units"), "lj");
 }
 
 TEST(H5md, NoContactListDiffersFromZeroContacts) {

@@ -15,3 +15,5 @@ pack_add_test(test_tessellation_random SOURCES test_tessellation_random.cpp
   LIBS pack_voronoi pack_voropp_reference)
 pack_add_test(test_free_volume_tessellation SOURCES test_free_volume_tessellation.cpp
   LIBS pack_freevolume pack_voronoi)
+pack_add_test(test_free_volume_report SOURCES test_free_volume_report.cpp
+  LIBS pack_structure pack_voronoi)

@@ -328,7 +328,7 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
 void Engine::pair_loop() {
   const std::int64_t n = static_cast<std::int64_t>(x_.size());
   const double dt = s_.dt;
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
@@ -362,7 +362,7 @@ void Engine::wall_loop() {
   const std::int64_t n = static_cast<std::int64_t>(x_.size());
   const double dt = s_.dt;
   const Vec3 nw(0, 0, -1);  // from the particle to the floor
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     PairState& st = wall_state_[i];
@@ -411,7 +411,7 @@ void Engine::compute_forces() {
     dispatch(pw_, [this]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(); });
   const std::int64_t n = static_cast<std::int64_t>(x_.size());
   const Vec3 g = s_.gravity;
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -447,7 +447,7 @@ void Engine::step() {
   if (!forces_valid_) compute_forces();
   const std::int64_t n = static_cast<std::int64_t>(x_.size());
   const double dt = s_.dt, h = 0.5 * dt;
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     v_[i] += h * inv_m_[i] * f_[i];
@@ -461,7 +461,7 @@ void Engine::step() {
     }
   }
   compute_forces();
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1)
+#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     v_[i] += h * inv_m_[i] * f_[i];

@@ -69,6 +69,9 @@ class Engine {
   const EngineSettings& settings() const { return s_; }
   void set_gravity(const Vec3& g) { s_.gravity = g; }
   void set_threads(int t) { s_.threads = t < 1 ? 1 : t; }
+  /// Below this many particles the loops run on one thread (the result is the same;
+  /// only the overhead differs). Default 256.
+  void set_parallel_threshold(std::size_t n) { parallel_min_ = n; }
   const PairCoefficients& particle_coefficients() const { return pp_; }
   const PairCoefficients& wall_coefficients() const { return pw_; }
 
@@ -138,6 +141,7 @@ class Engine {
   bool rebuild_pending_ = true;
   bool forces_valid_ = false;
   bool has_fext_ = false;
+  std::size_t parallel_min_ = 256;
   double time_ = 0;
   std::int64_t step_ = 0;
   std::int64_t rebuilds_ = 0;

@@ -1,0 +1,78 @@
+// The paper's deposition protocol on top of the engine: spheres injected one by one at
+// random horizontal positions from the plane z = H with downward speed U0, under gravity,
+// periodic in x and y, onto an adhesive frictional floor; the stop rule; snapshots and
+// checkpoints of the whole run.
+//
+// Injection rule: sphere k is due at time k * interval; at the first step at or after
+// that time it is placed at (x, y, H) with x, y uniform in [0, L) from a counter-based
+// hash of (seed, k, attempt), so no generator state exists. An attempt is refused if any
+// sphere lies within r_k + r_j + delta_C (no overlap, not even inside the JKR tail); after
+// insert_tries refused attempts the sphere waits for the next step (counted).
+//
+// Stop rule (checked every check_every steps): all N injected AND max |v| < rest_speed U0
+// AND max |omega| r < rest_speed U0 AND mean kinetic energy (translation + rotation)
+// < rest_energy (1/2) m U0^2 -> "at rest"; otherwise max_steps -> "step limit",
+// max_time -> "time limit".
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "core/snapshot.h"
+#include "dem/config.h"
+#include "dem/engine.h"
+
+namespace pack::dem {
+
+enum class StopReason { Running, AtRest, StepLimit, TimeLimit };
+const char* stop_reason_name(StopReason r) noexcept;
+
+class Deposition {
+ public:
+  /// Derives everything from `config` (throws as derive() does) and sets up the scene.
+  explicit Deposition(const DemConfig& config);
+  /// Advances by at most `steps` steps; returns the stop reason (Running if none yet).
+  StopReason advance(std::int64_t steps);
+  /// Runs to the stop rule; `on_check` (if set) is called at every stop-rule check.
+  template <class F>
+  StopReason run(F&& on_check) {
+    while (status_ == StopReason::Running) {
+      advance(config_.check_every);
+      on_check(*this);
+    }
+    return status_;
+  }
+  StopReason status() const { return status_; }
+  std::int64_t inserted() const { return inserted_; }
+  std::int64_t deferred_insertions() const { return deferred_; }
+  const Engine& engine() const { return *engine_; }
+  Engine& engine() { return *engine_; }
+  const DemConfig& config() const { return config_; }
+  const Derived& derived() const { return derived_; }
+
+  /// The current state as a snapshot: positions, radii, velocities, angular velocities,
+  /// the contact list, the box (periodic x y, open z from 0 to above H) and every input,
+  /// derived value and the stop reason as metadata.
+  Snapshot snapshot() const;
+
+  /// Checkpoint of the complete run (engine + protocol counters); resume() continues it
+  /// bit-identically. The config must match (checked by its metadata text).
+  void save_checkpoint(const std::string& path) const;
+  void resume(const std::string& path);
+
+ private:
+  void try_insert();
+  bool at_rest() const;
+
+  DemConfig config_;
+  Derived derived_;
+  std::unique_ptr<Engine> engine_;
+  std::int64_t inserted_ = 0;
+  std::int64_t deferred_ = 0;
+  StopReason status_ = StopReason::Running;
+};
+
+/// Uniform double in [0, 1) from (seed, a, b, c) by SplitMix64 mixing (counter-based).
+double hash_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) noexcept;
+
+}  // namespace pack::dem

@@ -1,0 +1,29 @@
+// Writes the LAMMPS input equivalent to a dem-pack run: pair_style granular with jkr +
+// damping tsuji + tangential mindlin + rolling sds + twisting marshall, fix wall/gran
+// with the same law for the floor, and the same injection sequence (the first-attempt
+// positions of our hash generator, one create_atoms per sphere on the same schedule).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "dem/config.h"
+
+namespace pack::dem {
+
+/// LAMMPS granular coefficients mapped from our parts (documented approximations:
+/// LAMMPS rolling sds has a constant k_roll and a limit mu_roll |F_ne + 2 F_C| R, ours
+/// k_R = 4 F_C (a/a0)^(3/2) and k_R xi_crit; both are matched at zero load, a = a0).
+struct LammpsCoefficients {
+  double surface_energy = 0;  // gamma = w/2 (J/m^2): LAMMPS jkr takes gamma, not w
+  double k_roll = 0;          // N/m
+  double gamma_roll = 0;      // kg/s
+  double mu_roll = 0;
+};
+LammpsCoefficients lammps_coefficients(const DemConfig& c, const Derived& d);
+
+/// Writes DIR/in.deposit (and DIR/README.txt describing the mapping). Creates DIR.
+/// Returns the files written. Throws OutputError if a file exists and !overwrite.
+std::vector<std::string> emit_lammps(const std::string& dir, const DemConfig& c, const Derived& d,
+                                     bool overwrite);
+
+}  // namespace pack::dem

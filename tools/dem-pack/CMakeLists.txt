@@ -1,0 +1,3 @@
+# dem-pack: options -> pack_dem -> report; snapshots through pack_io (H5MD, LAMMPS dump).
+add_executable(dem-pack main.cpp)
+target_link_libraries(dem-pack PRIVATE pack_dem pack_io Boost::program_options)

@@ -1,0 +1,205 @@
+// dem-pack: makes the paper's adhesive packings by deposition (options -> pack_dem ->
+// report). All behaviour lives in src/dem; this file parses options, prints the derived
+// parameters and maps exceptions to the documented exit codes.
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/progress.h"
+#include "core/version.h"
+#include "dem/config.h"
+#include "dem/contact_model.h"
+#include "dem/deposition.h"
+#include "dem/equilibrium.h"
+#include "dem/lammps_emit.h"
+#include "io/snapshot_io.h"
+
+namespace po = boost::program_options;
+using namespace pack;
+using namespace pack::dem;
+
+namespace {
+
+void print_summary(const DemConfig& c, const Derived& d, bool verbose) {
+  std::fprintf(stderr, "dem-pack: N = %lld, r_p = %g m, rho_p = %g kg/m^3, U0 = %g m/s, "
+               "H = %g r_p, L = %g r_p\n", static_cast<long long>(c.n), c.r_p, c.rho_p, c.u0,
+               c.height_radii, c.side_radii);
+  std::fprintf(stderr, "dem-pack: w = %g J/m^2, Ad = %g, E = %g Pa, nu = %g, mu_f = %g, e = %g\n",
+               d.work_adhesion, d.ad, d.youngs_modulus, c.poisson, c.mu, c.restitution);
+  std::fprintf(stderr, "dem-pack: a0/r_p = %.4g (real material: %.4g), delta_C/r_p = %.3g\n",
+               d.a0_radii, d.a0_radii_real, d.delta_c_radii);
+  std::fprintf(stderr, "dem-pack: dt = %g s (t_R = %g s, Hertz t_c = %g s = %.1f dt, "
+               "omega dt = %.3g), injection every %g s\n", d.dt, d.rayleigh_time, d.hertz_time,
+               d.hertz_time / d.dt, d.stiffest_omega_dt, d.interval);
+  for (const auto& n : d.notes) std::fprintf(stderr, "dem-pack: %s\n", n.c_str());
+  for (const auto& w : d.warnings) std::fprintf(stderr, "dem-pack: warning: %s\n", w.c_str());
+  if (verbose)
+    for (const auto& line : registry_description())
+      std::fprintf(stderr, "dem-pack: registry: %s\n", line.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  po::options_description general("General");
+  general.add_options()
+      ("help,h", "this help")
+      ("version", "program and library versions")
+      ("config", po::value<std::string>(), "key = value file with any of the model options below "
+       "(command-line options override it)")
+      ("out,o", po::value<std::string>(), "final snapshot as H5MD (positions, radii, velocities, "
+       "angular velocities, contacts, every parameter as metadata)")
+      ("dump", po::value<std::string>(), "also write the final state as a LAMMPS text dump")
+      ("contacts", po::value<std::string>(), "also write the contact list as a LAMMPS "
+       "pair/local-like file (floor contacts have id2 = 0)")
+      ("frames", po::value<std::string>(), "directory for LAMMPS dump frames (frame_<step>.dump)")
+      ("frame-every", po::value<long long>()->default_value(0), "steps between frames (0: none)")
+      ("checkpoint", po::value<std::string>(), "checkpoint file, rewritten atomically")
+      ("checkpoint-every", po::value<long long>()->default_value(0),
+       "steps between checkpoints (0: only at the end)")
+      ("resume", po::value<std::string>(), "continue a run from its checkpoint (bit-identical)")
+      ("emit-lammps", po::value<std::string>(), "write the equivalent LAMMPS input to DIR and exit")
+      ("equilibrium-diagram", po::value<std::string>(), "write the two-particle equilibrium "
+       "diagram (the paper's fig. 4: data + gnuplot script) to DIR and exit")
+      ("dry-run", "print the derived parameters and checks, then exit")
+      ("force", "overwrite existing output files")
+      ("quiet,q", "no summary and no progress bar")
+      ("verbose,v", "also list the contact-part registry");
+  po::options_description model("Model and protocol (also valid as config-file keys)");
+  for (const auto& k : config_keys()) {
+    std::string help = k.help + " [" + (k.unit.empty() ? "" : k.unit + "; ") + "default " +
+                       k.default_value + "]";
+    model.add_options()(k.key.c_str(), po::value<std::string>(), help.c_str());
+  }
+  po::options_description all;
+  all.add(general).add(model);
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, all), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dem-pack: %s (see --help)\n", e.what());
+    return kExitUsage;
+  }
+  if (vm.count("help")) {
+    std::cout << "Usage: dem-pack [options]\n"
+                 "Deposits N adhesive frictional spheres (JKR + damping + sliding + rolling +\n"
+                 "twisting, Marshall 2009) by the paper's protocol and writes the packing.\n"
+                 "Example: dem-pack --Ad 8 --mu 0.01 --out packing.h5\n"
+              << all
+              << "\nContact parts (registry):\n";
+    for (const auto& l : registry_description()) std::cout << "  " << l << "\n";
+    std::cout << "\nExit codes: 0 ok, 2 usage, 3 bad input/model, 4 missing input, 5 cannot "
+                 "write, 6 numerical failure, 70 internal error.\n";
+    return kExitOk;
+  }
+  if (vm.count("version")) {
+    std::cout << "dem-pack " << PACK_VERSION << " (" << PACK_PROGRAM_NAME << "), Eigen "
+              << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
+#ifdef _OPENMP
+              << ", OpenMP " << _OPENMP
+#endif
+              << "\n";
+    return kExitOk;
+  }
+  const bool quiet = vm.count("quiet") > 0, force = vm.count("force") > 0;
+  try {
+    DemConfig cfg;
+    if (vm.count("config")) cfg.read_file(vm["config"].as<std::string>());
+    for (const auto& k : config_keys())
+      if (vm.count(k.key)) cfg.set(k.key, vm[k.key].as<std::string>(), "--" + k.key);
+
+    if (vm.count("equilibrium-diagram")) {
+      const std::string dir = vm["equilibrium-diagram"].as<std::string>();
+      const auto files = write_equilibrium_diagram(dir, cfg, force);
+      for (const auto& f : files) std::printf("%s\n", f.c_str());
+      return kExitOk;
+    }
+    const Derived d = derive(cfg);
+    if (!quiet) print_summary(cfg, d, vm.count("verbose") > 0);
+    if (vm.count("emit-lammps")) {
+      const auto files = emit_lammps(vm["emit-lammps"].as<std::string>(), cfg, d, force);
+      for (const auto& f : files) std::printf("%s\n", f.c_str());
+      return kExitOk;
+    }
+    if (vm.count("dry-run")) return kExitOk;
+    // Check every output before the (long) run starts: nothing is discovered at the end.
+    for (const char* o : {"out", "dump", "contacts"})
+      if (vm.count(o)) check_writable(vm[o].as<std::string>(), force);
+    if (!vm.count("out") && !vm.count("dump"))
+      std::fprintf(stderr, "dem-pack: warning: no --out or --dump given; only the summary is printed\n");
+    const long long frame_every = vm["frame-every"].as<long long>();
+    const long long ck_every = vm["checkpoint-every"].as<long long>();
+    std::string frames;
+    if (vm.count("frames")) {
+      frames = vm["frames"].as<std::string>();
+      std::filesystem::create_directories(frames);
+    }
+
+    Deposition run(cfg);
+    if (vm.count("resume")) run.resume(vm["resume"].as<std::string>());
+    const std::string ck = vm.count("checkpoint") ? vm["checkpoint"].as<std::string>() : "";
+    Progress bar("dem-pack", static_cast<double>(cfg.n), !quiet);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t step0 = run.engine().steps();
+    double particle_steps = 0;
+    while (run.status() == StopReason::Running) {
+      std::int64_t chunk = cfg.check_every;
+      const std::int64_t s = run.engine().steps();
+      auto until = [&](long long every) {
+        if (every > 0) chunk = std::min<std::int64_t>(chunk, every - s % every);
+      };
+      until(frame_every);
+      until(ck_every);
+      run.advance(chunk);
+      particle_steps += static_cast<double>(chunk) * static_cast<double>(run.engine().size());
+      const std::int64_t now = run.engine().steps();
+      if (frame_every > 0 && now % frame_every == 0 && !frames.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%012lld.dump", static_cast<long long>(now));
+        io::write_lammps_dump(frames + name, run.snapshot(), {}, true);
+      }
+      if (!ck.empty() && ck_every > 0 && now % ck_every == 0) run.save_checkpoint(ck);
+      const auto e = run.engine().energy();
+      char extra[160];
+      std::snprintf(extra, sizeof extra, "in %lld/%lld t=%.3gs vmax=%.2g", static_cast<long long>(run.inserted()),
+                    static_cast<long long>(cfg.n), run.engine().time(), e.max_speed);
+      bar.update(static_cast<double>(run.inserted()) - (run.status() == StopReason::Running ? 0.5 : 0), extra);
+    }
+    bar.finish();
+    if (!ck.empty()) run.save_checkpoint(ck);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Snapshot snap = run.snapshot();
+    snap.set_meta("wall_seconds", secs);
+    snap.set_meta("particle_steps_per_second", particle_steps / std::max(secs, 1e-9));
+    if (vm.count("out")) io::write_h5md(vm["out"].as<std::string>(), snap, {}, force);
+    if (vm.count("dump")) io::write_lammps_dump(vm["dump"].as<std::string>(), snap, {}, force);
+    if (vm.count("contacts")) io::write_lammps_contacts(vm["contacts"].as<std::string>(), snap, force);
+    std::size_t adhesive_tail = 0;
+    for (const auto& c : snap.contacts) adhesive_tail += (c.flags & kContactAdhesiveTail) ? 1 : 0;
+    const bool at_rest = run.status() == StopReason::AtRest;
+    if (!quiet || !at_rest) {
+      std::fprintf(stderr, "dem-pack: stopped: %s after %lld steps (%.6g s simulated, %.1f s wall, "
+                   "%.3g particle-steps/s), %lld/%lld inserted (%lld deferred), %zu contacts "
+                   "(%zu in the JKR tail), a0/r_p = %.4g\n",
+                   stop_reason_name(run.status()), static_cast<long long>(run.engine().steps()),
+                   run.engine().time(), secs, particle_steps / std::max(secs, 1e-9),
+                   static_cast<long long>(run.inserted()), static_cast<long long>(cfg.n),
+                   static_cast<long long>(run.deferred_insertions()), snap.contacts.size(),
+                   adhesive_tail, d.a0_radii);
+      (void)step0;
+    }
+    for (const auto& w : d.warnings) std::fprintf(stderr, "dem-pack: warning (repeated): %s\n", w.c_str());
+    // A limit is the user's choice (max_steps / max_time): the stop reason is printed above
+    // and stored as metadata 'stop_reason'.
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dem-pack: error: %s\n", e.what());
+    return exit_code(e);
+  }
+}

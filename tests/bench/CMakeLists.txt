@@ -7,3 +7,6 @@ target_link_libraries(bench_structure PRIVATE pack_freevolume pack_voronoi pack_
 # Tessellation benchmark (voronoi engineer): ours vs the voro++ library, time and peak RSS.
 add_executable(bench_tessellation bench_tessellation.cpp)
 target_link_libraries(bench_tessellation PRIVATE pack_voronoi pack_voropp_reference)
+# Fit benchmark (fits engineer): whole fit set on 1e2..1e4 rows; Ceres vs Eigen LM.
+add_executable(bench_fits bench_fits.cpp)
+target_link_libraries(bench_fits PRIVATE pack_fits)

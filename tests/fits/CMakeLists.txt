@@ -4,3 +4,8 @@ pack_add_test(test_fits
   LIBS pack_fits)
 # 100 seeded noisy trials per fit: seconds, not minutes, so part of the unit suite.
 pack_add_test(test_fits_coverage SOURCES test_coverage.cpp LIBS pack_fits)
+# The fit-eos command line: exit codes, outputs, --help/--version (runs the built tool).
+pack_add_test(test_fit_eos_tool SOURCES test_tool.cpp LIBS pack_csv)
+add_dependencies(test_fit_eos_tool fit-eos)
+target_compile_definitions(test_fit_eos_tool PRIVATE
+  PACK_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/sample_data")

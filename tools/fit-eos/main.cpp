@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
       "Options");
   std::vector<std::string> inputs, predict;
   std::string fits = "all", loss = "none", distributions, json, csv, residuals, predictions,
-              plot_dir, grid_mu, grid_ad, synthetic;
+              plot_dir, grid_mu, grid_ad, synthetic, synthetic_pgt;
   double plateau_low = 1e-4, plateau_high = 1.0, loss_scale = 1.0, noise_phi = 0.003,
          noise_z = 0.05;
   int bootstrap = 0, threads = 1;
@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
     ("write-synthetic", po::value(&synthetic), "write a synthetic results CSV from the "
                         "built-in truth (see DOCS) with --noise-phi/--noise-z and --seed, "
                         "then exit")
+    ("write-synthetic-pgt", po::value(&synthetic_pgt), "write synthetic P_>(omega_s) curves "
+                        "(Ad = 8, five mu_f, stated master curve, P noise sd 0.005) for "
+                        "--distributions, then exit")
     ("noise-phi", po::value(&noise_phi)->default_value(noise_phi), "--write-synthetic: "
                                                           "standard deviation of phi noise")
     ("noise-z", po::value(&noise_z)->default_value(noise_z), "--write-synthetic: standard "
@@ -149,6 +152,28 @@ int main(int argc, char** argv) {
   const bool quiet = vm.count("quiet") > 0, verbose = vm.count("verbose") > 0,
              force = vm.count("force") > 0;
   try {
+    if (!synthetic_pgt.empty()) {
+      // Sample P_> curves: q = 0.9, gamma = 1.3, y0 = 5, beta = 0.8 at Ad = 8.
+      fits::SyntheticTruth truth;
+      auto curves = fits::synthetic_distributions(truth, 8.0, {1e-4, 1e-2, 0.1, 1.0, 10.0}, 0.9,
+                                                  1.3, 5.0, 0.8, 30, 3.0, 0.005, seed);
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& c : curves)
+        for (std::size_t i = 0; i < c.omega_s.size(); ++i)
+          rows.push_back({fits::format_number(c.ad), fits::format_number(c.mu_f),
+                          fits::format_number(c.z), fits::format_number(c.omega_s[i]),
+                          fits::format_number(c.p_gt[i]), fits::format_number(c.p_err[i])});
+      io::write_csv(synthetic_pgt, {"Ad", "mu_f", "Z", "omega_s", "P_gt", "P_err"}, rows,
+                    {"SYNTHETIC P_>(omega_s) curves (not a simulation): fit-eos "
+                     "--write-synthetic-pgt, seed " + std::to_string(seed),
+                     "truth P_> = q exp(-(omega_s Z^gamma / y0)^beta), q = 0.9, gamma = 1.3, "
+                     "y0 = 5, beta = 0.8; Z from the counting formula of the synthetic truth; "
+                     "noise sd 0.005",
+                     "command: " + command_line(argc, argv)},
+                    force);
+      if (!quiet) std::cerr << "fit-eos: wrote " << rows.size() << " rows to " << synthetic_pgt << "\n";
+      return kExitOk;
+    }
     if (!synthetic.empty()) {
       // Sample data: the stated truth of fits::SyntheticTruth on the README grid.
       fits::SyntheticTruth truth;

@@ -1,0 +1,107 @@
+// fit-eos as a user runs it: documented exit codes, outputs, messages.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "io/csv.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kTool = std::string(PACK_BINARY_DIR) + "/bin/fit-eos";
+const std::string kSample = std::string(PACK_SAMPLE_DATA) + "/results_synthetic.csv";
+const std::string kPgt = std::string(PACK_SAMPLE_DATA) + "/results_pgt_synthetic.csv";
+
+struct ToolRun {
+  int code;
+  std::string out, err;
+};
+
+ToolRun run(const std::string& args) {
+  const std::string dir = testing::TempDir();
+  // ctest runs each TEST as its own process in parallel: name the capture files by pid.
+  const std::string id = std::to_string(::getpid());
+  const std::string o = dir + "/fit_eos_stdout." + id, e = dir + "/fit_eos_stderr." + id;
+  const int rc = std::system((kTool + " " + args + " > " + o + " 2> " + e).c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(o), slurp(e)};
+}
+
+std::string tmp(const std::string& name) {
+  const std::string p = testing::TempDir() + "/fit_eos_" + name;
+  fs::remove_all(p);
+  return p;
+}
+}  // namespace
+
+TEST(FitEosTool, HelpListsEveryOptionAndVersionNamesCeres) {
+  ToolRun h = run("--help");
+  EXPECT_EQ(h.code, 0);
+  for (const char* opt : {"--fits", "--skip-bad", "--plateau-low", "--plateau-high", "--separate-k",
+                          "--joint-k", "--loss", "--loss-scale", "--bootstrap", "--seed",
+                          "--distributions", "--json", "--csv", "--residuals", "--predict",
+                          "--grid-mu", "--grid-ad", "--predictions", "--plot", "--no-render",
+                          "--force", "--quiet", "--verbose", "--threads", "--version",
+                          "Exit codes"})
+    EXPECT_NE(h.out.find(opt), std::string::npos) << opt;
+  ToolRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("Ceres 2."), std::string::npos) << v.out;
+}
+
+TEST(FitEosTool, ExitCodes) {
+  EXPECT_EQ(run("").code, 2);                       // no input
+  EXPECT_EQ(run("--bogus x.csv").code, 2);          // unknown option
+  EXPECT_EQ(run("/nonexistent/r.csv").code, 4);     // missing input
+  const std::string bad = tmp("bad.csv");
+  std::ofstream(bad) << "Ad,mu_f,phi,Z\n1,0.1,0.5,4\n1,1,1.5,3\n";
+  ToolRun b = run(bad);
+  EXPECT_EQ(b.code, 3);
+  EXPECT_NE(b.err.find("bad.csv:3: column 'phi'"), std::string::npos) << b.err;
+  ToolRun s = run(bad + " --skip-bad --fits eos");
+  EXPECT_EQ(s.code, 3);  // skipped rows are reported with a non-zero exit (STYLE.md 5)
+  EXPECT_NE(s.err.find("skipped 1 bad row"), std::string::npos) << s.err;
+  EXPECT_EQ(run(kSample + " --loss l7").code, 3);
+  EXPECT_EQ(run(kSample + " --predict 0.1").code, 3);
+  const std::string j = tmp("exists.json");
+  std::ofstream(j) << "{}";
+  EXPECT_EQ(run(kSample + " --json " + j).code, 5);  // exists without --force
+}
+
+TEST(FitEosTool, SampleDataMainJob) {
+  const std::string j = tmp("r.json"), c = tmp("p.csv"), r = tmp("res.csv"),
+                    p = tmp("pred.csv"), plots = tmp("plots");
+  ToolRun x = run(kSample + " --distributions " + kPgt + " --json " + j + " --csv " + c +
+              " --residuals " + r + " --grid-mu 1e-5:10:7 --grid-ad 0.05,0.96,8,48"
+              " --predictions " + p + " --plot " + plots + " --no-render");
+  ASSERT_EQ(x.code, 0) << x.err;
+  EXPECT_NE(x.out.find("collapse [Ad=8]: ok"), std::string::npos) << x.out;
+  EXPECT_NE(x.out.find("g: ok"), std::string::npos) << x.out;
+  auto pred = pack::io::read_csv(p);
+  EXPECT_EQ(pred.rows.size(), 28u);
+  for (std::size_t i = 0; i < pred.rows.size(); ++i) {
+    const double phi = pred.number(i, *pred.column("phi")),
+                 err = pred.number(i, *pred.column("phi_err"));
+    EXPECT_GT(phi, 0.1);
+    EXPECT_LT(phi, 0.7);
+    EXPECT_GT(err, 0);
+  }
+  EXPECT_TRUE(fs::exists(plots + "/fig2a_phase.gp"));
+  // Predictions to stdout are a clean CSV; the summary moves to stderr.
+  ToolRun y = run(kSample + " --predict 0.01,8 --quiet");
+  ASSERT_EQ(y.code, 0) << y.err;
+  EXPECT_EQ(y.out.rfind("mu_f,Ad,Z,Z_err", 0), 0u) << y.out;
+  EXPECT_NE(y.err.find("eos [Ad=8]"), std::string::npos);
+}

@@ -91,3 +91,37 @@ TEST(FreeVolumeOnTessellation, IdentityOnRandomPolydisperse) {
 }
 
 }  // namespace
+
+namespace {
+
+// Deposition-like boundaries (periodic x, y; open z): clipped cells are excluded and
+// counted by default, and included on request (wall faces are real planes, so the
+// identity still holds); Mark mode's unbounded cells are always excluded.
+TEST(FreeVolumeOnTessellation, OpenBoundaryCellsCountedAndExcluded) {
+  Snapshot s = testutil::rsa(800, 0.4, 0.6, 0.3, 21);
+  s.box.periodic[2] = false;
+  s.validate_and_wrap();
+  TessellationOptions o;
+  o.polygons = true;
+  Tessellation t = tessellate(s, o);
+  ASSERT_GT(t.n_clipped, 0u);
+  OmegaSDistribution d = omega_s_distribution(s, t, {});
+  EXPECT_EQ(d.n_clipped, t.n_clipped);
+  EXPECT_EQ(d.n_used + d.n_clipped + d.n_centre_outside + d.n_empty, s.size());
+  EXPECT_NEAR(d.mean, d.mean_cell_omega, 1e-10 * (1 + d.mean));
+  EXPECT_FALSE(d.warnings.empty());
+  OmegaSOptions inc;
+  inc.include_clipped = true;
+  OmegaSDistribution di = omega_s_distribution(s, t, {}, inc);
+  EXPECT_EQ(di.n_clipped, 0u);
+  EXPECT_EQ(di.n_used, d.n_used + d.n_clipped);
+  EXPECT_NEAR(di.mean, di.mean_cell_omega, 1e-10 * (1 + di.mean));
+  o.open = OpenBoundary::Mark;
+  Tessellation tm = tessellate(s, o);
+  OmegaSDistribution dm = omega_s_distribution(s, tm, {}, inc);
+  EXPECT_EQ(dm.n_unbounded, tm.n_unbounded);
+  EXPECT_GT(dm.n_unbounded, 0u);
+  for (double p : dm.P_greater) EXPECT_TRUE(std::isfinite(p));
+}
+
+}  // namespace

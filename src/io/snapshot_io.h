@@ -82,6 +82,14 @@ void write_lammps_dump(const std::string& path, const Snapshot& s,
 /// of s.contacts, atomically. Floor contacts have id2 = 0.
 void write_lammps_contacts(const std::string& path, const Snapshot& s, bool overwrite = false);
 
+/// Reads the contacts of `s` back from a file in write_lammps_contacts' layout (any
+/// "dump local" whose columns are named id1 id2 [fnx fny fnz ftx fty ftz mrx mry mrz
+/// mtx mty mtz overlap contact_radius flags]; absent ones are 0): the frame whose
+/// timestep equals s.step. Ids become indices into `s`, id2 = 0 the floor. Sets
+/// s.contacts and s.has_contacts. Throws InputError (file:line) for unknown ids,
+/// missing columns, non-finite values, truncation, or no frame with that timestep.
+void read_lammps_contacts(const std::string& path, Snapshot& s);
+
 /// Writes `s` as H5MD (one frame), with its contacts and metadata and any extra
 /// per-particle arrays under /particles/all/<name>/value. Atomic (temp + rename).
 void write_h5md(const std::string& path, const Snapshot& s,

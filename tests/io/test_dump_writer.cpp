@@ -144,3 +144,68 @@ TEST(ContactWriter, RefusesSnapshotWithoutContactList) {
   EXPECT_CONTAINS(message_of([&] { pack::io::write_lammps_contacts(scratch("c.dump"), z); }),
                   "particle id 0 exists");
 }
+
+TEST(ContactReader, WriteThenReadIsBitExact) {
+  const Snapshot r = random_snapshot(30, 6, true);
+  const std::string p = scratch("contacts.dump");
+  pack::io::write_lammps_contacts(p, r);
+  Snapshot back = r;
+  back.contacts.clear();
+  back.has_contacts = false;
+  pack::io::read_lammps_contacts(p, back);
+  ASSERT_TRUE(back.has_contacts);
+  ASSERT_EQ(back.contacts.size(), r.contacts.size());
+  for (std::size_t c = 0; c < r.contacts.size(); ++c) {
+    const auto &x = r.contacts[c], &y = back.contacts[c];
+    EXPECT_EQ(x.i, y.i);
+    EXPECT_EQ(x.j, y.j);  // including kWallIndex from id2 = 0
+    EXPECT_TRUE(same_vec(x.normal_force, y.normal_force));
+    EXPECT_TRUE(same_vec(x.tangential_force, y.tangential_force));
+    EXPECT_TRUE(same_vec(x.rolling_torque, y.rolling_torque));
+    EXPECT_TRUE(same_vec(x.twisting_torque, y.twisting_torque));
+    EXPECT_TRUE(same_bits(x.overlap, y.overlap));
+    EXPECT_TRUE(same_bits(x.contact_radius, y.contact_radius));
+    EXPECT_EQ(x.flags, y.flags);
+  }
+  // Zero contacts read back as an (empty) contact list.
+  Snapshot none = r;
+  none.contacts.clear();
+  const std::string q = scratch("zero.dump");
+  pack::io::write_lammps_contacts(q, none);
+  Snapshot b2 = r;
+  b2.has_contacts = false;
+  pack::io::read_lammps_contacts(q, b2);
+  EXPECT_TRUE(b2.has_contacts);
+  EXPECT_TRUE(b2.contacts.empty());
+}
+
+TEST(ContactReader, BadContactFilesNameTheLine) {
+  Snapshot r = random_snapshot(4, 7, false);
+  r.step = 5;
+  auto contacts = [](const std::string& cols, const std::vector<std::string>& rows, long step = 5) {
+    std::string s = "ITEM: TIMESTEP\n" + std::to_string(step) + "\nITEM: NUMBER OF ENTRIES\n" +
+                    std::to_string(rows.size()) + "\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ENTRIES " +
+                    cols + "\n";
+    for (auto& x : rows) s += x + "\n";
+    return s;
+  };
+  // Ids of random_snapshot are 7, 10, 13, 16.
+  std::string p = write_text("c1.dump", contacts("id1 id2 fnx fny fnz", {"7 10 1 2 3", "7 99 1 2 3"}));
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
+                  "c1.dump:11: id2 = 99 is not a particle of random");
+  p = write_text("c2.dump", contacts("id1 fnx", {"7 1"}));
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
+                  "c2.dump:9: column 'id2' missing (columns: id1 fnx)");
+  p = write_text("c3.dump", contacts("id1 id2 overlap", {"7 10 nan"}));
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
+                  "c3.dump:10: column 'overlap': expected a finite number, found 'nan'");
+  p = write_text("c4.dump", contacts("id1 id2", {"7 10"}, 0) + contacts("id1 id2", {"7 10"}, 1));
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
+                  "c4.dump: no contact frame with timestep 5 (the snapshot's); timesteps present: 0, 1 (2 frames)");
+  p = write_text("c5.dump", contacts("id1 id2", {"7 7"}));
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
+                  "c5.dump:10: particle id 7 in contact with itself");
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(data("two_frames.lmp"), r); }),
+                  "two_frames.lmp:5: this is a per-atom dump");
+  EXPECT_FALSE(r.has_contacts);  // nothing attached by a failed read
+}

@@ -194,7 +194,6 @@ struct LammpsDumpReader::Impl {
   }
 
   void read_box(Header& h, std::string_view rest) {
-    const std::uint64_t item_line = src.line_number();
     split(rest, tok);
     for (auto t : tok) {
       if (t == "xy" || t == "xz" || t == "yz")
@@ -233,7 +232,6 @@ struct LammpsDumpReader::Impl {
       h.box.lo[a] = lo;
       h.box.hi[a] = hi;
     }
-    (void)item_line;
     h.has_box = true;
   }
 
@@ -336,13 +334,20 @@ struct LammpsDumpReader::Impl {
     // last one seen applies to the frames after it.
     if (!units.empty()) s.metadata["units"] = units;
     s.source = path() + " frame " + std::to_string(frames);
-    s.id.resize(n);
-    s.position.resize(n);
-    s.radius.resize(n);
-    if (has_type) s.type.resize(n);
-    if (has_vel) s.velocity.resize(n);
-    if (has_omega) s.angular_velocity.resize(n);
-    for (auto& e : extra) e.values.resize(n);
+    // Arrays grow as atom lines arrive (doubling) instead of being sized from NUMBER OF
+    // ATOMS up front: a corrupt count such as 10^13 then ends in a "truncated frame"
+    // message, not in an attempt to allocate terabytes.
+    auto ensure = [&](std::size_t k) {
+      if (k < s.id.size()) return;
+      const std::size_t m = std::min<std::size_t>(n, std::max<std::size_t>(2 * s.id.size(), 1u << 16));
+      s.id.resize(m);
+      s.position.resize(m);
+      s.radius.resize(m);
+      if (has_type) s.type.resize(m);
+      if (has_vel) s.velocity.resize(m);
+      if (has_omega) s.angular_velocity.resize(m);
+      for (auto& e : extra) e.values.resize(m);
+    };
 
     bool scaled[3] = {false, false, false};
     for (auto& col : cols)
@@ -359,6 +364,7 @@ struct LammpsDumpReader::Impl {
         throw InputError(here() + frame_label(h) + ": NUMBER OF ATOMS is " + std::to_string(n) +
                          " but only " + std::to_string(k) + " atom lines precede " +
                          detail::quote_found(trim(line)));
+      ensure(k);
       const char* p = line.data();
       const char* end = p + line.size();
       std::size_t c = 0;
@@ -377,7 +383,7 @@ struct LammpsDumpReader::Impl {
         if (col.role == Role::Ignore) { ++c; continue; }
         if (col.role == Role::Id || col.role == Role::Type) {
           std::int64_t v = 0;
-          if (!parse_int(t, v)) bad_field(h, line, c, t, "an integer");
+          if (!parse_int(t, v)) bad_field(h, c, t, "an integer");
           if (col.role == Role::Id) {
             s.id[k] = id = v;
             id_read = true;
@@ -391,7 +397,7 @@ struct LammpsDumpReader::Impl {
         if (!parse_double(t, v)) {
           if (t.size() >= 3 && (t.find("nan") != std::string_view::npos || t.find("inf") != std::string_view::npos))
             non_finite(h, c, t, id_read ? id : 0, id_read);
-          bad_field(h, line, c, t, "a number");
+          bad_field(h, c, t, "a number");
         }
         // Extra columns may hold +-inf (an unbounded cell's volume); NaN never.
         if (!std::isfinite(v) && (col.role != Role::Extra || std::isnan(v)))
@@ -450,9 +456,8 @@ struct LammpsDumpReader::Impl {
     return s;
   }
 
-  [[noreturn]] void bad_field(const Header& h, std::string_view line, std::size_t c, std::string_view t,
+  [[noreturn]] void bad_field(const Header& h, std::size_t c, std::string_view t,
                               const char* expected) const {
-    (void)line;
     throw InputError(here() + "column '" + h.columns[c] + "': expected " + expected + ", found " +
                      detail::quote_found(t));
   }

@@ -304,6 +304,14 @@ TEST(DumpReaderErrors, TruncatedFrame) {
                      "found 4 (truncated line?)");
 }
 
+TEST(DumpReaderErrors, AbsurdAtomCountIsATruncatedFrameNotAnAllocation) {
+  FrameSelection first;
+  first.index = 0;
+  const std::string m = read_error(frame(0, kCols, kAtoms, 10000000000000L), first);
+  EXPECT_CONTAINS(m, "bad.dump:12: truncated frame 0 (timestep 0): NUMBER OF ATOMS is 10000000000000 but "
+                     "the file ends after 3 atom lines");
+}
+
 TEST(DumpReaderErrors, AtomCountNotMatchingNumberOfAtoms) {
   // Fewer atom lines than announced, then the next frame.
   // Both paths: parsing (index 0) and skipping (the default last frame is found by skip()).

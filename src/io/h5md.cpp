@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <set>
 
@@ -269,6 +270,10 @@ void check_snapshot_for_write(const std::string& path, const Snapshot& s,
       throw InputError(path + ": extra array '" + e.name + "' clashes with an H5MD element name");
     if (!names.insert(e.name).second) throw InputError(path + ": extra array '" + e.name + "' given twice");
     if (e.values.size() != n) bad(("extra array '" + e.name + "'").c_str(), e.values.size());
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::isnan(e.values[k]))  // as for dumps: +-inf allowed, NaN never
+        throw InputError(path + ": extra array '" + e.name + "' is NaN for particle id " +
+                         std::to_string(s.id[k]));
   }
 }
 

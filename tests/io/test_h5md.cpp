@@ -294,6 +294,8 @@ TEST(H5md, WriteIsAtomicAndRespectsOverwrite) {
   const std::string q = scratch("never.h5");
   EXPECT_CONTAINS(message_of([&] { pack::io::write_h5md(q, s, {{"a/b", std::vector<double>(4)}}); }),
                   "extra array name 'a/b'");
+  EXPECT_CONTAINS(message_of([&] { pack::io::write_h5md(q, s, {{"phi", {0.5, NAN, 1, 1}}}); }),
+                  "extra array 'phi' is NaN for particle id 10");
   EXPECT_FALSE(std::filesystem::exists(q));
   for (const auto& e : std::filesystem::directory_iterator(scratch_dir()))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();

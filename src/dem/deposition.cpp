@@ -68,6 +68,7 @@ void Deposition::try_insert() {
         if (d.squaredNorm() < lim * lim) free = false;
       }
       if (free) {
+        log_.push_back({engine_->steps(), x, radius});
         engine_->add_particle(x, Vec3(0, 0, -config_.u0), radius);
         placed = true;
       }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/snapshot.h"
 #include "dem/config.h"
@@ -25,6 +26,13 @@
 namespace pack::dem {
 
 enum class StopReason { Running, AtRest, StepLimit, TimeLimit };
+
+/// One injection as it happened: before step `step`, at `position`, radius `radius`.
+struct Insertion {
+  std::int64_t step = 0;
+  Vec3 position = Vec3::Zero();
+  double radius = 0;
+};
 const char* stop_reason_name(StopReason r) noexcept;
 
 class Deposition {
@@ -45,6 +53,8 @@ class Deposition {
   StopReason status() const { return status_; }
   std::int64_t inserted() const { return inserted_; }
   std::int64_t deferred_insertions() const { return deferred_; }
+  /// Every injection of this run so far (for --emit-lammps replays and benchmarks).
+  const std::vector<Insertion>& insertions() const { return log_; }
   const Engine& engine() const { return *engine_; }
   Engine& engine() { return *engine_; }
   const DemConfig& config() const { return config_; }
@@ -69,6 +79,7 @@ class Deposition {
   std::unique_ptr<Engine> engine_;
   std::int64_t inserted_ = 0;
   std::int64_t deferred_ = 0;
+  std::vector<Insertion> log_;
   StopReason status_ = StopReason::Running;
 };
 

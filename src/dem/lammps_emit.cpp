@@ -9,7 +9,6 @@
 #include "core/snapshot.h"
 #include "core/version.h"
 #include "dem/contact_kernels.h"
-#include "dem/deposition.h"
 
 namespace pack::dem {
 
@@ -28,7 +27,7 @@ LammpsCoefficients lammps_coefficients(const DemConfig& c, const Derived& d) {
 }
 
 std::vector<std::string> emit_lammps(const std::string& dir, const DemConfig& c, const Derived& d,
-                                     bool overwrite) {
+                                     bool overwrite, const std::vector<Insertion>* replay) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw OutputError(dir + ": cannot create directory (" + ec.message() + ")");
@@ -76,23 +75,37 @@ std::vector<std::string> emit_lammps(const std::string& dir, const DemConfig& c,
   // The injection sequence: attempt 0 of our generator for every sphere (LAMMPS cannot
   // apply our no-overlap retry against the live state; with one diameter of fall between
   // injections the first attempt is free in practice).
+  std::vector<Insertion> plan;
+  if (replay) {
+    plan = *replay;
+  } else {
+    for (std::int64_t k = 0; k < c.n; ++k) {
+      double radius = c.r_p;
+      if (c.r_p_spread > 0)
+        radius *= 1 + c.r_p_spread * (2 * hash_uniform(c.seed, static_cast<std::uint64_t>(k), 0xffff, 3) - 1);
+      plan.push_back({k * steps_per_insert,
+                      Vec3(L * hash_uniform(c.seed, static_cast<std::uint64_t>(k), 0, 0),
+                           L * hash_uniform(c.seed, static_cast<std::uint64_t>(k), 0, 1), H),
+                      radius});
+    }
+  }
   std::int64_t total = 0;
   const std::int64_t cap = c.max_steps > 0 ? c.max_steps : -1;
-  for (std::int64_t k = 0; k < c.n; ++k) {
-    double radius = c.r_p;
-    if (c.r_p_spread > 0)
-      radius *= 1 + c.r_p_spread * (2 * hash_uniform(c.seed, static_cast<std::uint64_t>(k), 0xffff, 3) - 1);
-    const double x = L * hash_uniform(c.seed, static_cast<std::uint64_t>(k), 0, 0);
-    const double y = L * hash_uniform(c.seed, static_cast<std::uint64_t>(k), 0, 1);
-    o << "create_atoms 1 single " << fx(x) << " " << fx(y) << " " << fx(H) << " units box\n"
-      << "set atom " << k + 1 << " diameter " << fx(2 * radius) << " density " << fx(c.rho_p) << "\n"
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const Insertion& ins = plan[k];
+    if (ins.step > total) {
+      std::int64_t run = ins.step - total;
+      if (cap >= 0) run = std::min<std::int64_t>(run, cap - total);
+      if (run <= 0) break;
+      o << "run " << run << " pre no post no\n";
+      total += run;
+    }
+    if (cap >= 0 && total >= cap) break;
+    o << "create_atoms 1 single " << fx(ins.position[0]) << " " << fx(ins.position[1]) << " "
+      << fx(ins.position[2]) << " units box\n"
+      << "set atom " << k + 1 << " diameter " << fx(2 * ins.radius) << " density " << fx(c.rho_p) << "\n"
       << "group new id " << k + 1 << "\nvelocity new set 0 0 " << fx(-c.u0) << " units box\n"
       << "group new delete\n";
-    std::int64_t run = steps_per_insert;
-    if (cap >= 0) run = std::min<std::int64_t>(run, cap - total);
-    if (run <= 0) break;
-    o << "run " << run << " pre no post no\n";
-    total += run;
   }
   // Settling: a bounded run (max_steps if given, else 20 x the injection time).
   std::int64_t settle = cap >= 0 ? cap - total : 20 * steps_per_insert * c.n;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dem/config.h"
+#include "dem/deposition.h"
 
 namespace pack::dem {
 
@@ -22,8 +23,11 @@ struct LammpsCoefficients {
 LammpsCoefficients lammps_coefficients(const DemConfig& c, const Derived& d);
 
 /// Writes DIR/in.deposit (and DIR/README.txt describing the mapping). Creates DIR.
-/// Returns the files written. Throws OutputError if a file exists and !overwrite.
+/// Without `replay` the injections are attempt 0 of our generator on the nominal
+/// schedule; with it, exactly the injections (step, position, radius) a dem-pack run made
+/// (so LAMMPS sees no overlap our retry rule avoided). The run is capped at max_steps if
+/// set. Returns the files written. Throws OutputError if a file exists and !overwrite.
 std::vector<std::string> emit_lammps(const std::string& dir, const DemConfig& c, const Derived& d,
-                                     bool overwrite);
+                                     bool overwrite, const std::vector<Insertion>* replay = nullptr);
 
 }  // namespace pack::dem

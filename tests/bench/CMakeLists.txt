@@ -10,3 +10,6 @@ target_link_libraries(bench_tessellation PRIVATE pack_voronoi pack_voropp_refere
 # Fit benchmark (fits engineer): whole fit set on 1e2..1e4 rows; Ceres vs Eigen LM.
 add_executable(bench_fits bench_fits.cpp)
 target_link_libraries(bench_fits PRIVATE pack_fits)
+# DEM benchmark (dem engineer): JKR inversion cost, LAMMPS JKR force curve, throughput vs lmp.
+add_executable(bench_dem bench_dem.cpp)
+target_link_libraries(bench_dem PRIVATE pack_dem)

@@ -1,0 +1,267 @@
+// Benchmark of the adhesive DEM (prints tables; no pass/fail):
+//  1. cost of the JKR inversion a(delta): closed form vs warm-started Newton (ns/call);
+//  2. LAMMPS JKR force curve check: F(delta) of `lmp` (pair granular jkr) on the loading
+//     and unloading branch against our closed form (LAMMPS 2022 has known JKR bugs);
+//  3. throughput in particle-steps per CPU-second on the paper's scene (N = 1000,
+//     r_p = 5 um, E = 5 MPa, dt = 0.1 t_R, jkr + tsuji + mindlin + rolling sds + twisting
+//     marshall), ours on 1 and 2 threads against `lmp` running the emitted input with
+//     exactly our injections, in the same run, one core; and N = 1e4 in a wider box.
+// Usage: bench_dem [--steps S] [--steps-large S] [--no-lammps]. CPU time is measured with
+// getrusage (the machine may be shared: wall time would measure the neighbours).
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dem/config.h"
+#include "dem/contact_kernels.h"
+#include "dem/deposition.h"
+#include "dem/lammps_emit.h"
+
+namespace k = pack::dem::kernel;
+using namespace pack::dem;
+
+namespace {
+
+double cpu_self() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// Runs `lmp -in in.file` in `dir` (stdout to lmp.out); returns its CPU seconds or -1.
+double run_lammps(const std::string& dir, const std::string& input) {
+  std::fflush(stdout);  // the child must not inherit (and re-print) our buffered output
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(127);
+    FILE* f = freopen("lmp.out", "w", stdout);
+    (void)f;
+    execlp("lmp", "lmp", "-in", input.c_str(), "-log", "none", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage u{};
+  if (wait4(pid, &status, 0, &u) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void bench_inversion() {
+  const double a0 = 1e-8, dc = k::jkr_pulloff_distance(a0, 2.5e-6);
+  const int n = 2000000;
+  std::vector<double> deltas(n);
+  for (int i = 0; i < n; ++i) deltas[i] = dc * (-0.99 + 20.0 * i / n);
+  double sink = 0;
+  auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) sink += k::jkr_contact_radius(deltas[i], a0, dc);
+  auto t1 = std::chrono::steady_clock::now();
+  // Warm start as in a time step: the previous delta is 1e-3 delta_C away.
+  double guess = k::jkr_contact_radius(deltas[0], a0, dc);
+  int iters = 0, it = 0;
+  for (int i = 0; i < n; ++i) {
+    guess = k::jkr_contact_radius_newton(deltas[i], a0, dc, guess, &it);
+    iters += it > 0 ? it : 0;
+    sink += guess;
+  }
+  auto t2 = std::chrono::steady_clock::now();
+  double worst = 0;
+  for (int i = 0; i < n; i += 97) {
+    const double a = k::jkr_contact_radius(deltas[i], a0, dc);
+    worst = std::max(worst, std::fabs(k::jkr_overlap(a, a0, dc) - deltas[i]) / (dc + std::fabs(deltas[i])));
+  }
+  const double ns_closed = std::chrono::duration<double, std::nano>(t1 - t0).count() / n;
+  const double ns_newton = std::chrono::duration<double, std::nano>(t2 - t1).count() / n;
+  std::printf("\n## 1. JKR inversion a(delta) (%d calls, delta from -0.99 to 19 delta_C)\n", n);
+  std::printf("| method | ns/call | mean Newton iterations | max |delta(a) - delta| / (delta_C + |delta|) |\n|---|---|---|---|\n");
+  std::printf("| closed form (Ferrari) + 1 Newton polish | %.1f | - | %.2e |\n", ns_closed, worst);
+  std::printf("| warm-started Newton | %.1f | %.2f | (same tolerance) |\n", ns_newton, double(iters) / n);
+  if (sink == 42) std::printf(" ");
+}
+
+void bench_lammps_force_curve(const std::string& root) {
+  // Two spheres r = 5 um, E = 5 MPa, nu = 0.3, w = 0.15 J/m^2 (gamma 0.075), no motion.
+  const double r = 5e-6, e = 5e6, nu = 0.3, w = 0.15;
+  const double r_eff = 0.5 * r, es = k::effective_modulus(e, nu, e, nu);
+  const double fc = k::jkr_pulloff_force(r_eff, w), a0 = k::jkr_zero_load_radius(r_eff, w, es);
+  const double dc = k::jkr_pulloff_distance(a0, r_eff);
+  const std::string dir = root + "/force_curve";
+  std::filesystem::create_directories(dir);
+  std::vector<double> path;  // overlaps: load to 3 delta_C, unload to -1.1 delta_C
+  for (int i = 0; i <= 40; ++i) path.push_back(dc * (-0.5 + 3.5 * i / 40.0));
+  for (int i = 1; i <= 60; ++i) path.push_back(dc * (3.0 - 4.1 * i / 60.0));
+  std::ofstream in(dir + "/in.curve");
+  in.precision(17);
+  in << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+     << "region b block -1e-4 1e-4 -1e-4 1e-4 -1e-4 1e-4 units box\ncreate_box 1 b\n"
+     << "create_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single " << 2 * r + 0.5 * dc << " 0 0 units box\n"
+     << "set atom * diameter " << 2 * r << " density 2500\n"
+     << "pair_style granular " << 2 * r + 2 * dc << "\n"
+     << "pair_coeff * * jkr " << e << " 0.0 " << nu << " " << 0.5 * w
+     // tangential mindlin with mu = 0: jkr with linear_nohistory overflows the neighbour
+     // history in LAMMPS 7 Jan 2022.
+     << " damping viscoelastic tangential mindlin NULL 1.0 0.0\n"
+     << "neighbor " << 0.2 * r << " bin\ntimestep 1e-12\nthermo_style custom step\n"
+     << "variable f equal fx[1]\n";
+  for (double d : path)
+    in << "set atom 2 x " << 2 * r - d << "\nrun 1 post no\nprint \"CURVE " << d << " ${f}\"\n";
+  in.close();
+  std::printf("\n## 2. LAMMPS JKR force curve vs closed form (r = 5 um, E = 5 MPa, w = 0.15 J/m^2)\n");
+  if (run_lammps(dir, "in.curve") < 0) {
+    std::printf("lmp failed or missing: see %s/lmp.out\n", dir.c_str());
+    return;
+  }
+  std::ifstream out(dir + "/lmp.out");
+  std::string line;
+  double worst_load = 0, worst_tail = 0;
+  bool held_in_tail = false;
+  double last_attached = 0;  // most negative overlap at which LAMMPS still has a force
+  int n = 0;
+  std::size_t idx = 0;
+  bool formed = false;
+  while (std::getline(out, line)) {
+    if (line.rfind("CURVE ", 0) != 0) continue;
+    double d = 0, f = 0;
+    std::sscanf(line.c_str() + 6, "%lf %lf", &d, &f);
+    // Our reference with the same hysteresis: formed once delta > 0, broken below -delta_C.
+    if (d > 0) formed = true;
+    double ours = 0;
+    if (formed && d >= -dc) ours = k::jkr_force(k::jkr_contact_radius(d, a0, dc), a0, fc);
+    // fx on atom 1: repulsion pushes it to -x, so F_ne = -fx.
+    const double lmp_fne = -f;
+    if (d > 0) worst_load = std::max(worst_load, std::fabs(lmp_fne - ours) / fc);
+    else if (formed && idx > 40) {
+      worst_tail = std::max(worst_tail, std::fabs(lmp_fne - ours) / fc);
+      if (d < -dc && std::fabs(lmp_fne) > 0) held_in_tail = true;
+      if (std::fabs(lmp_fne) > 0) last_attached = std::min(last_attached, d);
+    }
+    ++n;
+    ++idx;
+  }
+  std::printf("| points | max |F_lmp - F_ours| / F_C, delta > 0 | same, unloading tail -delta_C < delta < 0 | LAMMPS last attached at delta/delta_C (JKR: -1) | attached below -delta_C |\n|---|---|---|---|---|\n");
+  std::printf("| %d | %.3e | %.3e | %.3f (step %.3f) | %s |\n", n, worst_load, worst_tail,
+              last_attached / dc, 4.1 / 60, held_in_tail ? "yes" : "no");
+}
+
+struct Throughput {
+  double particle_steps = 0, cpu = 0, wall = 0;
+  std::int64_t contacts = 0;
+};
+
+Throughput run_ours(const DemConfig& c, std::int64_t steps, std::vector<Insertion>* log) {
+  Deposition run(c);
+  Throughput t;
+  const double c0 = cpu_self();
+  const auto w0 = std::chrono::steady_clock::now();
+  run.advance(steps);
+  t.cpu = cpu_self() - c0;
+  // Sphere k exists from the step of its injection on (the same count as for LAMMPS).
+  for (const auto& ins : run.insertions())
+    t.particle_steps += static_cast<double>(std::max<std::int64_t>(0, steps - ins.step));
+  t.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  t.contacts = static_cast<std::int64_t>(run.engine().contacts().size());
+  if (log) *log = run.insertions();
+  return t;
+}
+
+DemConfig paper_scene(std::int64_t n, double side_radii) {
+  DemConfig c;
+  c.n = n;
+  c.side_radii = side_radii;
+  c.r_p = 5e-6;
+  c.youngs_modulus = 5e6;
+  c.poisson = 0.3;
+  c.ad = 48.0;  // w = 0.15 J/m^2 at r_p = 5 um (the LAMMPS runs)
+  c.mu = 1.0;
+  c.interval = 2e-6;  // dense stream: all spheres in within the bounded run
+  c.height_radii = 80;
+  return c;
+}
+
+void bench_throughput(const std::string& root, std::int64_t steps, std::int64_t steps_large,
+                      bool lammps) {
+  std::printf("\n## 3. Throughput on the paper's scene (particle-steps per CPU-second)\n");
+  std::printf("Scene: r_p = 5 um, E = 5 MPa, nu = 0.3, Ad = 48, mu_f = 1, dt = 0.1 t_R, jkr + tsuji + "
+              "mindlin + rolling sds + twisting marshall, injection every 2e-6 s.\n");
+  std::printf("| N | code | threads | steps | particle-steps | CPU s | wall s | Mparticle-steps/CPU-s | ratio to LAMMPS |\n|---|---|---|---|---|---|---|---|---|\n");
+  struct Case {
+    std::int64_t n;
+    double side;
+    std::int64_t steps;
+  };
+  for (const Case cs : {Case{1000, 20, steps}, Case{10000, 63.25, steps_large}}) {
+    if (cs.steps <= 0) continue;
+    DemConfig c = paper_scene(cs.n, cs.side);
+    if (cs.n > 1000) c.interval = 2e-7;
+    std::vector<Insertion> log;
+    const Throughput one = run_ours(c, cs.steps, &log);
+    DemConfig c2 = c;
+    c2.threads = 2;
+    const Throughput two = run_ours(c2, cs.steps, nullptr);
+    double lmp_rate = -1, lmp_cpu = -1, lmp_ps = 0;
+    if (lammps) {
+      DemConfig cl = c;
+      cl.max_steps = cs.steps;
+      const Derived d = derive(cl);
+      const std::string dir = root + "/scene_" + std::to_string(cs.n);
+      emit_lammps(dir, cl, d, true, &log);
+      // Particle-steps of the replayed schedule: sphere k exists from its step on.
+      for (const auto& ins : log) lmp_ps += static_cast<double>(std::max<std::int64_t>(0, cs.steps - ins.step));
+      lmp_cpu = run_lammps(dir, "in.deposit");
+      if (lmp_cpu > 0) lmp_rate = lmp_ps / lmp_cpu;
+    }
+    auto row = [&](const char* code, int th, const Throughput& t) {
+      const double rate = t.particle_steps / t.cpu;
+      std::printf("| %lld | %s | %d | %lld | %.3g | %.2f | %.2f | %.3f | %s |\n",
+                  static_cast<long long>(cs.n), code, th, static_cast<long long>(cs.steps),
+                  t.particle_steps, t.cpu, t.wall, rate / 1e6,
+                  lmp_rate > 0 ? (std::to_string(rate / lmp_rate).substr(0, 5) + "x").c_str() : "-");
+    };
+    row("dem-pack", 1, one);
+    row("dem-pack", 2, two);
+    if (lammps) {
+      if (lmp_rate > 0)
+        std::printf("| %lld | lmp (LAMMPS, emitted input) | 1 | %lld | %.3g | %.2f | - | %.3f | 1x |\n",
+                    static_cast<long long>(cs.n), static_cast<long long>(cs.steps), lmp_ps, lmp_cpu,
+                    lmp_rate / 1e6);
+      else
+        std::printf("| %lld | lmp | 1 | - | - | - | - | failed (see %s/scene_%lld/lmp.out) | - |\n",
+                    static_cast<long long>(cs.n), root.c_str(), static_cast<long long>(cs.n));
+    }
+    std::printf("(N = %lld: %lld contacts at the end of our run)\n", static_cast<long long>(cs.n),
+                static_cast<long long>(one.contacts));
+    std::fflush(stdout);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::int64_t steps = 60000, steps_large = 6000;
+  bool lammps = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoll(argv[++i]);
+    else if (!std::strcmp(argv[i], "--steps-large") && i + 1 < argc) steps_large = std::atoll(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-lammps")) lammps = false;
+    else {
+      std::fprintf(stderr, "usage: bench_dem [--steps S] [--steps-large S] [--no-lammps]\n");
+      return 2;
+    }
+  }
+  const std::string root = (std::filesystem::temp_directory_path() / ("bench_dem_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(root);
+  std::printf("# bench_dem (work directory %s)\n", root.c_str());
+  bench_inversion();
+  if (lammps) bench_lammps_force_curve(root);
+  bench_throughput(root, steps, steps_large, lammps);
+  return 0;
+}

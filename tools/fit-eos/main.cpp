@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     ("skip-bad", "drop bad rows (missing or non-numeric value, phi outside (0,1), Z < 0, "
                  "Ad < 0, mu_f < 0) instead of stopping; they are counted and the exit code "
                  "is 3")
-    ("plateau-low", po::value(&plateau_low)->default_value(plateau_low),
+    ("plateau-low", po::value(&plateau_low)->default_value(plateau_low, "1e-4"),
      "upper limits phi_max, Z_max = mean over the points with mu_f <= this (dimensionless)")
     ("plateau-high", po::value(&plateau_high)->default_value(plateau_high),
      "lower limits phi_min, Z_min = mean over the points with mu_f >= this (dimensionless)")
@@ -118,9 +118,9 @@ int main(int argc, char** argv) {
     ("write-synthetic-pgt", po::value(&synthetic_pgt), "write synthetic P_>(omega_s) curves "
                         "(Ad = 8, five mu_f, stated master curve, P noise sd 0.005) for "
                         "--distributions, then exit")
-    ("noise-phi", po::value(&noise_phi)->default_value(noise_phi), "--write-synthetic: "
+    ("noise-phi", po::value(&noise_phi)->default_value(noise_phi, "0.003"), "--write-synthetic: "
                                                           "standard deviation of phi noise")
-    ("noise-z", po::value(&noise_z)->default_value(noise_z), "--write-synthetic: standard "
+    ("noise-z", po::value(&noise_z)->default_value(noise_z, "0.05"), "--write-synthetic: standard "
                                                           "deviation of Z noise")
     ("force", "overwrite existing output files")
     ("quiet,q", "no notes on stderr (errors are still printed)")

@@ -34,6 +34,7 @@
 #include <exception>
 #include <limits>
 #include <map>
+#include <cstdlib>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -59,7 +60,12 @@ struct NoHiddenPoints {
 };
 
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
-using Vb = CGAL::Triangulation_vertex_base_with_info_3<std::uint64_t, K, Vb0>;
+/// Vertex info: the image key, and a scratch slot used while one cell is extracted.
+struct VInfo {
+  std::uint64_t key = 0;
+  std::int32_t slot = -1;
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<VInfo, K, Vb0>;
 using Cb0 = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
                                                     CGAL::Discard_hidden_points, NoHiddenPoints>;
 using Cb = CGAL::Triangulation_cell_base_with_info_3<std::int32_t, K, Cb0>;
@@ -74,8 +80,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Margin of a block, in mean particle spacings, plus the largest radius: most power
 /// spheres of a random packing have radii below one spacing, and a boundary cell's
-/// vertices lie up to ~1 spacing outside its block (measured: see DOCS-voronoi.md).
-constexpr double kMarginSpacings = 2.5;
+/// vertices lie up to ~1 spacing outside its block. Measured on 1e5 random polydisperse
+/// spheres: 2.5 -> 1.62 inserted points per particle and no repairs, 2.0 -> 1.53 and 5
+/// repaired cells, 1.8 -> 60 repairs and more work in total (DOCS-voronoi.md).
+constexpr double kMarginSpacings = 2.0;
 /// Growth factor of the margin when a cell fails the margin test.
 constexpr double kMarginGrowth = 1.6;
 constexpr int kMaxMarginSteps = 40;
@@ -197,7 +205,7 @@ std::uint64_t face_hash(std::uint32_t i, std::uint32_t j, const std::array<int, 
   return forward ? h : std::uint64_t(0) - h;
 }
 
-using PointList = std::vector<std::pair<WPoint, std::uint64_t>>;
+using PointList = std::vector<std::pair<WPoint, VInfo>>;
 
 /// Every image (with its key) whose position lies inside [rlo, rhi]. Without `mirrors`,
 /// open axes contribute only the particles themselves (the true, unclipped system).
@@ -229,7 +237,7 @@ PointList gather(const Prepared& P, const std::array<double, 3>& rlo,
           // The unshifted image is the particle itself, bit for bit.
           Point p = (ix.code == 0 && iy.code == 0 && iz.code == 0) ? Point(x[0], x[1], x[2])
                                                                    : Point(px, py, pz);
-          pts.emplace_back(WPoint(p, P.weight[i]), pack_key(i, ix.code, iy.code, iz.code));
+          pts.emplace_back(WPoint(p, P.weight[i]), VInfo{pack_key(i, ix.code, iy.code, iz.code), -1});
         }
       }
   return pts;
@@ -249,7 +257,7 @@ bool visible_without_mirrors(const Prepared& P, std::uint32_t i, double m) {
   T.insert(pts.begin(), pts.end());
   const std::uint64_t self = pack_key(i, 0, 0, 0);
   for (auto v = T.finite_vertices_begin(); v != T.finite_vertices_end(); ++v)
-    if (v->info() == self) return true;
+    if (v->info().key == self) return true;
   return false;
 }
 
@@ -277,17 +285,17 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
     rlo[a] = blo[a] - m;
     rhi[a] = bhi[a] + m;
   }
-  std::vector<std::pair<WPoint, std::uint64_t>> pts = gather(P, rlo, rhi, true);
+  PointList pts = gather(P, rlo, rhi, true);
   out.vertices = pts.size();
 
   Rt T;
   T.insert(pts.begin(), pts.end());  // spatially sorts (Hilbert) before inserting
-  std::vector<std::pair<WPoint, std::uint64_t>>().swap(pts);
+  PointList().swap(pts);
   for (auto c = T.all_cells_begin(); c != T.all_cells_end(); ++c) c->info() = -1;
 
   std::vector<Rt::Vertex_handle> vh(n_own);
   for (auto v = T.finite_vertices_begin(); v != T.finite_vertices_end(); ++v) {
-    const std::uint64_t key = v->info();
+    const std::uint64_t key = v->info().key;
     if (key_code(key, 0) != 0 || key_code(key, 1) != 0 || key_code(key, 2) != 0) continue;
     auto it = std::lower_bound(owned.begin(), owned.end(), key_index(key));
     if (it != owned.end() && *it == key_index(key)) vh[it - owned.begin()] = v;
@@ -300,10 +308,11 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
     Rt::Vertex_handle w;
     Rt::Cell_handle c;
     int iv, iw;
+    Vec3 area;   // vector area of the face polygon (origin at the centre), outward
+    bool touches_wall;
   };
   std::vector<Nb> nbs;
   std::vector<Vec3> poly;
-  std::vector<bool> poly_wall;
   const double slack = tol::kMarginSlackRelative * m * m;
 
   for (std::size_t li = 0; li < n_own; ++li) {
@@ -339,7 +348,7 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
         t.ok = std::isfinite(R2) && D > 0 && D * D >= R2 + P.w_max + slack;
         t.wall = false;
         for (int k = 0; k < 4; ++k) {
-          const std::uint64_t key = c->vertex(k)->info();
+          const std::uint64_t key = c->vertex(k)->info().key;
           for (int a = 0; a < 3; ++a)
             if (!P.box.periodic[a] && key_code(key, a) != 0) t.wall = true;
         }
@@ -362,50 +371,68 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
       for (int k = 0; k < 4; ++k) {
         if (k == iv) continue;
         Rt::Vertex_handle w = c->vertex(k);
-        bool seen = false;
-        for (const Nb& nb : nbs)
-          if (nb.w == w) {
-            seen = true;
-            break;
-          }
-        if (!seen) nbs.push_back({w, c, iv, k});
+        if (w->info().slot < 0) {
+          w->info().slot = std::int32_t(nbs.size());
+          nbs.push_back({w, c, iv, k, Vec3::Zero(), false});
+        }
       }
     }
+    const Vec3 xi = P.pos[i];
+    const double wi = P.weight[i];
+    // Face polygons from the facets of the star: the facet (v, a, b) between tetrahedra
+    // c and c2 = c->neighbor(k) is a polygon edge (power vertex of c -> of c2) of the
+    // faces dual to the Delaunay edges (v, a) and (v, b). Going from c to c2 turns
+    // counter-clockwise about the axis v -> a exactly when (v, a, vertex k, b) is
+    // positively oriented, i.e. when the index permutation (iv, ia, k, ib) is even
+    // (CGAL cells are positively oriented). Summing 0.5 q x q' over these directed
+    // edges gives each face's vector area, outward, without walking around edges.
+    for (Rt::Cell_handle c : cells) {
+      const int iv = c->index(v);
+      const Tet& t1 = tets[c->info()];
+      for (int k = 0; k < 4; ++k) {
+        if (k == iv) continue;
+        Rt::Cell_handle c2 = c->neighbor(k);
+        if (c2->info() < c->info()) continue;  // each facet once
+        const Tet& t2 = tets[c2->info()];
+        int ia = -1, ib = -1;
+        for (int x = 0; x < 4; ++x)
+          if (x != iv && x != k) (ia < 0 ? ia : ib) = x;
+        // Parity of the permutation (iv, ia, k, ib) of (0, 1, 2, 3).
+        const int perm[4] = {iv, ia, k, ib};
+        int inversions = 0;
+        for (int x = 0; x < 4; ++x)
+          for (int y = x + 1; y < 4; ++y) inversions += perm[x] > perm[y];
+        const Vec3 half = 0.5 * (t1.c - xi).cross(t2.c - xi);
+        const bool even = (inversions % 2) == 0;
+        Nb& na = nbs[c->vertex(ia)->info().slot];
+        Nb& nb = nbs[c->vertex(ib)->info().slot];
+        na.area += even ? half : Vec3(-half);
+        nb.area += even ? Vec3(-half) : half;
+        const bool wall = t1.wall || t2.wall;
+        na.touches_wall = na.touches_wall || wall;
+        nb.touches_wall = nb.touches_wall || wall;
+      }
+    }
+    for (const Nb& nb : nbs) nb.w->info().slot = -1;
     // Faces in the order of the neighbour's key (index, then image): independent of the
     // triangulation's internal order, so every block layout lists faces alike.
     std::sort(nbs.begin(), nbs.end(),
-              [](const Nb& a, const Nb& b) { return a.w->info() < b.w->info(); });
-    const Vec3 xi = P.pos[i];
-    const double wi = P.weight[i];
+              [](const Nb& a, const Nb& b) { return a.w->info().key < b.w->info().key; });
     double volume = 0;
     std::uint8_t status = 0;
     bool has_wall = false;
     int kept = 0;
     const std::uint32_t first_face = std::uint32_t(out.faces.size());
     for (const Nb& nb : nbs) {
-      poly.clear();
-      poly_wall.clear();
-      Rt::Cell_circulator cc = T.incident_cells(nb.c, nb.iv, nb.iw), done = cc;
-      do {
-        const Tet& t = tets[cc->info()];
-        poly.push_back(t.c - xi);
-        poly_wall.push_back(t.wall);
-      } while (++cc != done);
       const WPoint& wp = nb.w->point();
       const Vec3 d(wp.x() - xi[0], wp.y() - xi[1], wp.z() - xi[2]);
       const double r2 = d.squaredNorm();
-      // Vector area and signed fan volume (tetrahedra centre, q0, qk, qk+1).
-      Vec3 A = Vec3::Zero();
-      double fan = 0;
-      for (std::size_t k = 0; k < poly.size(); ++k) A += poly[k].cross(poly[(k + 1) % poly.size()]);
-      A *= 0.5;
-      for (std::size_t k = 1; k + 1 < poly.size(); ++k) fan += poly[0].dot(poly[k].cross(poly[k + 1]));
-      fan /= 6.0;
-      const bool reversed = A.dot(d) < 0;
-      volume += reversed ? -fan : fan;
-      const double area = A.norm();
+      // Pyramid from the centre: (1/3) h_ij A.n_ij, with h_ij / r_ij from PHYSICS.md;
+      // signed, so it also holds when the centre lies outside its cell.
+      volume += (r2 + wi - wp.weight()) / (6 * r2) * d.dot(nb.area);
+      const double area = nb.area.norm();
       if (!(area >= tol::kTinyFaceAreaRelative * r2)) continue;  // degenerate remnant
-      const std::uint64_t key = nb.w->info();
+      const std::uint64_t key = nb.w->info().key;
       const std::uint32_t j = key_index(key);
       std::int64_t neighbour = j;
       bool wall_face = false;
@@ -439,9 +466,7 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
         if (P.open == OpenBoundary::Mark) continue;  // no wall faces on unbounded cells
       } else {
         if (f.distance < 0) status |= kCellCentreOutside;
-        bool touches = false;
-        for (bool b : poly_wall) touches = touches || b;
-        if (P.open == OpenBoundary::Mark && touches) f.area = kInf;  // face reaches the wall
+        if (P.open == OpenBoundary::Mark && nb.touches_wall) f.area = kInf;  // face reaches the wall
         const std::array<int, 3> shift{key_code(key, 0), key_code(key, 1), key_code(key, 2)};
         out.hash += face_hash(i, j, shift);
       }
@@ -449,6 +474,16 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
       out.faces.push_back(f);
       out.face_key.push_back(key);
       if (P.want_polygons) {
+        // The polygon in order: walk the tetrahedra around the Delaunay edge (v, w).
+        poly.clear();
+        Rt::Cell_circulator cc = T.incident_cells(nb.c, nb.iv, nb.iw), done = cc;
+        do {
+          poly.push_back(tets[cc->info()].c - xi);
+        } while (++cc != done);
+        Vec3 A = Vec3::Zero();
+        for (std::size_t k = 0; k < poly.size(); ++k)
+          A += poly[k].cross(poly[(k + 1) % poly.size()]);
+        const bool reversed = A.dot(d) < 0;  // CCW seen from outside
         const double merge = tol::kPolygonVertexMergeRelative * r;
         const std::size_t start = out.verts.size();
         const std::size_t n = poly.size();

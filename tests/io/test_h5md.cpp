@@ -389,3 +389,112 @@ TEST(H5md, EmptySnapshotAndSlashInMetadataKeyRoundTrip) {
   pack::io::write_lammps_dump(d, s);
   EXPECT_EQ(pack::io::read_snapshot(d).size(), 0u);
 }
+
+namespace {
+
+/// Writes an H5MD file the way another program might: float32 positions, variable-length
+/// boundary strings, no lo/hi, time-independent radius [N], no id, scalar step with an
+/// offset, no time, a numeric /parameters attribute.
+void write_foreign_h5md(const std::string& path, int frames, int n) {
+  hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t h5md = H5Gcreate2(f, "/h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  {
+    const hsize_t two = 2;
+    hid_t sp = H5Screate_simple(1, &two, nullptr);
+    hid_t a = H5Acreate2(h5md, "version", H5T_STD_I32LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    const int v[2] = {1, 0};
+    H5Awrite(a, H5T_NATIVE_INT, v);
+    H5Aclose(a);
+    H5Sclose(sp);
+  }
+  hid_t particles = H5Gcreate2(f, "/particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t all = H5Gcreate2(particles, "all", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t box = H5Gcreate2(all, "box", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    const hsize_t three = 3;
+    hid_t sp = H5Screate_simple(1, &three, nullptr);
+    hid_t a = H5Acreate2(box, "boundary", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    const char* b[3] = {"periodic", "periodic", "none"};
+    H5Awrite(a, t, b);
+    H5Aclose(a);
+    hid_t d = H5Dcreate2(box, "edges", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const double e[3] = {8, 8, 16};
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e);
+    H5Dclose(d);
+    H5Sclose(sp);
+    H5Tclose(t);
+  }
+  hid_t pos = H5Gcreate2(all, "position", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  {
+    const hsize_t dims[3] = {static_cast<hsize_t>(frames), static_cast<hsize_t>(n), 3};
+    hid_t sp = H5Screate_simple(3, dims, nullptr);
+    hid_t d = H5Dcreate2(pos, "value", H5T_IEEE_F32LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    std::vector<float> v(frames * n * 3);
+    for (int t = 0; t < frames; ++t)
+      for (int k = 0; k < n; ++k)
+        for (int a = 0; a < 3; ++a) v[(t * n + k) * 3 + a] = 0.5f * k + 0.25f * t + a;
+    H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(d);
+    H5Sclose(sp);
+    hid_t ssp = H5Screate(H5S_SCALAR);
+    hid_t st = H5Dcreate2(pos, "step", H5T_STD_I32LE, ssp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const int step = 50;
+    H5Dwrite(st, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, &step);
+    hid_t off = H5Acreate2(st, "offset", H5T_STD_I32LE, ssp, H5P_DEFAULT, H5P_DEFAULT);
+    const int offset = 1000;
+    H5Awrite(off, H5T_NATIVE_INT, &offset);
+    H5Aclose(off);
+    H5Dclose(st);
+    H5Sclose(ssp);
+  }
+  {
+    const hsize_t nn = static_cast<hsize_t>(n);
+    hid_t sp = H5Screate_simple(1, &nn, nullptr);
+    hid_t d = H5Dcreate2(all, "radius", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    std::vector<double> r(n, 0.25);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data());
+    H5Dclose(d);
+    H5Sclose(sp);
+  }
+  hid_t params = H5Gcreate2(f, "/parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  {
+    hid_t ssp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(params, "dt", H5T_IEEE_F64LE, ssp, H5P_DEFAULT, H5P_DEFAULT);
+    const double dt = 0.1;
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &dt);
+    H5Aclose(a);
+    H5Sclose(ssp);
+  }
+  H5Gclose(params);
+  H5Gclose(pos);
+  H5Gclose(box);
+  H5Gclose(all);
+  H5Gclose(particles);
+  H5Gclose(h5md);
+  H5Fclose(f);
+}
+
+}  // namespace
+
+TEST(H5md, ReadsFilesOfOtherH5mdWriters) {
+  const std::string p = scratch("foreign.h5");
+  write_foreign_h5md(p, 3, 10);
+  EXPECT_EQ(pack::io::list_timesteps(p), (std::vector<std::int64_t>{1000, 1050, 1100}));
+  FrameSelection ts;
+  ts.timestep = 1050;
+  const Snapshot s = pack::io::read_snapshot(p, ts);
+  ASSERT_EQ(s.size(), 10u);
+  EXPECT_EQ(s.box.lo, (std::array<double, 3>{0, 0, 0}));  // no lo: H5MD origin 0
+  EXPECT_EQ(s.box.hi, (std::array<double, 3>{8, 8, 16}));
+  EXPECT_EQ(s.box.periodic, (std::array<bool, 3>{true, true, false}));
+  EXPECT_EQ(s.id[0], 1);  // no id element: 1..N
+  EXPECT_EQ(s.id[9], 10);
+  EXPECT_EQ(s.position[3], Vec3(1.75, 2.75, 3.75));  // float32 values exact in double
+  EXPECT_EQ(s.radius[4], 0.25);                       // time-independent [N] dataset
+  EXPECT_EQ(s.time, 0.0);
+  EXPECT_FALSE(s.has_contacts);
+  EXPECT_EQ(s.metadata.at("dt"), "0.1");
+  EXPECT_TRUE(s.type.empty());
+}

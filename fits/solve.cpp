@@ -1,5 +1,7 @@
 // Ceres solve + covariance shared by all fit models (STYLE.md 3: fit laws are Ceres
 // functors; examples/curve_fitting.cc shows the pattern).
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -116,6 +118,23 @@ void check_finite(const FitResult& r) {
 
 namespace detail {
 
+namespace {
+// Ceres reports through glog on stderr (e.g. "Covariance matrix is near rank deficient"
+// for every unidentifiable bootstrap refit). Library code must not print (STYLE.md 5):
+// the outcome is returned as data instead, so glog is raised to FATAL-only while Ceres
+// runs and restored afterwards. The fits run on one thread, so the swap is not racy.
+class QuietGlog {
+ public:
+  QuietGlog() : saved_(FLAGS_minloglevel) { FLAGS_minloglevel = google::GLOG_FATAL; }
+  ~QuietGlog() { FLAGS_minloglevel = saved_; }
+  QuietGlog(const QuietGlog&) = delete;
+  QuietGlog& operator=(const QuietGlog&) = delete;
+
+ private:
+  int saved_;
+};
+}  // namespace
+
 std::unique_ptr<ceres::LossFunction> make_loss(const FitOptions& o) {
   if (!(o.loss_scale > 0) || !std::isfinite(o.loss_scale))
     throw InputError("--loss-scale: expected a positive number, found " +
@@ -132,6 +151,7 @@ std::unique_ptr<ceres::LossFunction> make_loss(const FitOptions& o) {
 SolveOutcome solve_block(ceres::Problem& problem, double* x, int p,
                          const std::vector<Bound>& bounds, const std::vector<bool>& fixed,
                          const FitOptions& options, bool want_covariance) {
+  QuietGlog quiet;
   SolveOutcome out;
   std::vector<int> held;
   for (int i = 0; i < p; ++i) {

@@ -70,7 +70,10 @@ TEST(Degenerate, AllEqualValues) {
   std::vector<DataPoint> rows;
   for (double ad : {0.0, 1.0, 8.0, 48.0})
     for (double mu : {1e-5, 1e-3, 0.1, 1.0, 10.0}) rows.push_back(pt(ad, mu, 0.5, 4.0));
+  // Rank-deficient problems make Ceres log through glog; the library must stay silent.
+  testing::internal::CaptureStderr();
   FitReport rep = run_checked(aggregate(rows));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   for (const auto& e : rep.eos) {
     EXPECT_FALSE(e.usable);
     EXPECT_NE(e.termination.find("all Z are equal"), std::string::npos);

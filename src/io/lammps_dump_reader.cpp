@@ -371,16 +371,43 @@ struct LammpsDumpReader::Impl {
       double pos[3] = {0, 0, 0};
       std::int64_t id = 0;
       bool id_read = false;
+      // The token end of a field that is only skipped or that failed to parse.
+      auto token_end = [end](const char* q) {
+        while (q < end && !is_space(*q)) ++q;
+        return q;
+      };
       for (;;) {
         while (p < end && is_space(*p)) ++p;
         if (p == end) break;
-        const char* q = p;
-        while (q < end && !is_space(*q)) ++q;
+        if (c >= ncol || cols[c].role == Role::Ignore) {  // extra fields are counted, reported below
+          p = token_end(p);
+          ++c;
+          continue;
+        }
+        const Column& col = cols[c];
+        // Hot path: from_chars straight from the line; it must stop at a blank or the end.
+        if (col.role != Role::Id && col.role != Role::Type && *p != '+') {
+          double v = 0;
+          auto r = std::from_chars(p, end, v);
+          if (r.ec == std::errc() && (r.ptr == end || is_space(*r.ptr)) && std::isfinite(v)) {
+            switch (col.role) {
+              case Role::Pos: pos[col.axis] = v; break;
+              case Role::Radius: s.radius[k] = v; break;
+              case Role::Diameter: s.radius[k] = 0.5 * v; break;
+              case Role::Vel: s.velocity[k][col.axis] = v; break;
+              case Role::Omega: s.angular_velocity[k][col.axis] = v; break;
+              case Role::Extra: extra[col.extra].values[k] = v; break;
+              default: break;
+            }
+            p = r.ptr;
+            ++c;
+            continue;
+          }
+        }
+        // Slow path (integers, '+', non-finite or malformed numbers): the whole token.
+        const char* q = token_end(p);
         const std::string_view t(p, static_cast<std::size_t>(q - p));
         p = q;
-        if (c >= ncol) { ++c; continue; }  // counted, reported below
-        const Column& col = cols[c];
-        if (col.role == Role::Ignore) { ++c; continue; }
         if (col.role == Role::Id || col.role == Role::Type) {
           std::int64_t v = 0;
           if (!parse_int(t, v)) bad_field(h, c, t, "an integer");

@@ -152,6 +152,7 @@ FittedModel::FittedModel(const FitReport& rep) {
   }
   if (!has_k2) theta_(1) = theta_(0);  // the same k in f1 and f2 (cov handled in evaluate)
   single_k_ = !has_k2;
+  g_errors_ = g.usable && (!g.param("k1").fixed || (rep.k && rep.k->usable));
   // k held in g: its variance comes from the k fit (independent data subset is assumed).
   if (g.param("k1").fixed && rep.k && rep.k->usable) {
     const FitResult& k = *rep.k;
@@ -189,6 +190,7 @@ FittedModel::Prediction FittedModel::evaluate(const Eigen::VectorXd& t, double m
   const double c = w.w_lo * t(eos_offset_[w.lo]) + w.w_hi * t(eos_offset_[w.hi]);
   const double gam = w.w_lo * t(eos_offset_[w.lo] + 1) + w.w_hi * t(eos_offset_[w.hi] + 1);
   p.extrapolated = w.extrapolated;
+  p.errors_partial = !g_errors_;
   p.omega = theory::omega_from_z(p.z, std::max(c, 1e-300), gam);
   p.phi = theory::phi_from_omega(p.omega);
   return p;

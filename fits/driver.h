@@ -72,6 +72,7 @@ class FittedModel {
     double omega = 0, omega_err = 0;
     double phi = 0, phi_err = 0;
     bool extrapolated = false;  // Ad outside the fitted EOS groups (C, gamma held)
+    bool errors_partial = false;  // some fit used had no covariance: errors understated
   };
   /// Prediction at (mu_f, Ad) with 1-sigma errors from J Sigma J^T (central
   /// differences). Throws ModelError for negative or non-finite mu_f or Ad.
@@ -88,6 +89,7 @@ class FittedModel {
   theory::EosTable eos_;
   std::vector<std::size_t> eos_offset_;  // index of C of each EOS table entry in theta
   bool single_k_ = true;                 // k2 = k1
+  bool g_errors_ = true;                 // g (and k when held) had a covariance
   Prediction evaluate(const Eigen::VectorXd& theta, double mu_f, double ad) const;
 };
 

@@ -191,7 +191,8 @@ void write_residuals_csv(const std::string& path, const RunInfo& info, const Fit
 }
 
 std::vector<std::string> prediction_columns() {
-  return {"mu_f", "Ad", "Z", "Z_err", "omega", "omega_err", "phi", "phi_err", "extrapolated"};
+  return {"mu_f",      "Ad",  "Z",       "Z_err",        "omega",
+          "omega_err", "phi", "phi_err", "extrapolated", "errors_partial"};
 }
 
 std::vector<std::vector<std::string>> prediction_rows(
@@ -200,7 +201,8 @@ std::vector<std::vector<std::string>> prediction_rows(
   for (const auto& p : ps)
     rows.push_back({format_number(p.mu_f), format_number(p.ad), format_number(p.z),
                     format_number(p.z_err), format_number(p.omega), format_number(p.omega_err),
-                    format_number(p.phi), format_number(p.phi_err), p.extrapolated ? "1" : "0"});
+                    format_number(p.phi), format_number(p.phi_err), p.extrapolated ? "1" : "0",
+                    p.errors_partial ? "1" : "0"});
   return rows;
 }
 

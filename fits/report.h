@@ -29,7 +29,8 @@ void write_params_csv(const std::string& path, const RunInfo& info, const FitRep
 /// One row per data point of every fit: fit, group, x, x2, y, sigma, model, residual.
 void write_residuals_csv(const std::string& path, const RunInfo& info, const FitReport& rep,
                          bool overwrite);
-/// Predictions table: mu_f, Ad, Z, Z_err, omega, omega_err, phi, phi_err, extrapolated.
+/// Predictions table: mu_f, Ad, Z, Z_err, omega, omega_err, phi, phi_err, extrapolated,
+/// errors_partial (1: the g or k fit had no covariance, so the errors are understated).
 std::vector<std::string> prediction_columns();
 std::vector<std::vector<std::string>> prediction_rows(
     const std::vector<FittedModel::Prediction>& p);

@@ -289,6 +289,12 @@ int main(int argc, char** argv) {
         }
       }
       for (const auto& p : ps)
+        if (p.errors_partial && !quiet) {
+          std::cerr << "fit-eos: note: the g (or k) fit has no covariance: prediction errors "
+                       "are understated (column errors_partial = 1)\n";
+          break;
+        }
+      for (const auto& p : ps)
         if (p.extrapolated && !quiet) {
           std::cerr << "fit-eos: note: some predictions lie outside the fitted Ad range "
                        "(C, gamma held at the nearest group; column extrapolated = 1)\n";

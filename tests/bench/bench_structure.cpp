@@ -28,12 +28,6 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Value of P_> at x by linear interpolation on the grid.
-double interp(const std::vector<double>& g, const std::vector<double>& P, double x) {
-  for (std::size_t k = 0; k + 1 < g.size(); ++k)
-    if (x <= g[k + 1]) return P[k] + (P[k + 1] - P[k]) * (x - g[k]) / (g[k + 1] - g[k]);
-  return P.back();
-}
 }  // namespace
 
 int main(int argc, char** argv) {

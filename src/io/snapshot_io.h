@@ -74,7 +74,10 @@ class LammpsDumpReader {
 };
 
 /// Writes `s` as a LAMMPS text dump (ITEM: TIMESTEP ... ITEM: ATOMS id type x y z radius
-/// [vx vy vz] [omegax omegay omegaz] [extra...]), 17 significant digits, atomically.
+/// [vx vy vz] [omegax omegay omegaz] [extra...]; `type` only if s has types), each number
+/// in the shortest form that reads back bit-identically (at most 17 significant digits),
+/// atomically. Extra values may be +-inf, not NaN (InputError). OutputError if `path`
+/// exists and !overwrite.
 void write_lammps_dump(const std::string& path, const Snapshot& s,
                        const std::vector<ExtraColumn>& extra = {}, bool overwrite = false);
 
@@ -97,7 +100,8 @@ void write_h5md(const std::string& path, const Snapshot& s,
 
 /// Multi-frame H5MD writer: one file, frames appended as rows T of every time-dependent
 /// element (position value [T][N][3], ...). All frames must have the same particle count,
-/// ids, box, optional arrays and extra-column names. Metadata (/parameters) is taken
+/// box, optional arrays and extra-column names (ids, radii and types are stored per
+/// frame, so particle order may change). Metadata (/parameters) is taken
 /// from the first frame; the contacts of frame K (if it has a contact list) go to
 /// /contacts/frame_K. The file is written under a temporary name and renamed into
 /// place by close(); without close() (e.g. on an exception) nothing appears.

@@ -171,7 +171,8 @@ std::vector<AxisImage> axis_images(const Prepared& P, int a, double rlo, double 
 /// Per-cell output of a block, flat.
 struct BlockOut {
   std::vector<std::uint32_t> owned;        // particle indices, ascending
-  std::vector<std::uint32_t> face_begin;   // size owned+1, into faces
+  std::vector<std::uint32_t> face_begin;   // per owned: its faces are [face_begin, face_end)
+  std::vector<std::uint32_t> face_end;
   std::vector<Face> faces;
   std::vector<std::uint64_t> face_key;     // neighbour image key (for the symmetry check)
   std::vector<std::uint32_t> vert_begin;   // size faces+1, into verts (if polygons)
@@ -277,7 +278,8 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
   const std::size_t n_own = owned.size();
   out.volume.assign(n_own, 0.0);
   out.status.assign(n_own, 0);
-  out.face_begin.assign(1, 0);
+  out.face_begin.assign(n_own, 0);
+  out.face_end.assign(n_own, 0);
   if (P.want_polygons) out.vert_begin.assign(1, 0);
 
   std::array<double, 3> rlo{}, rhi{};
@@ -293,13 +295,21 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
   PointList().swap(pts);
   for (auto c = T.all_cells_begin(); c != T.all_cells_end(); ++c) c->info() = -1;
 
-  std::vector<Rt::Vertex_handle> vh(n_own);
+  // Owned cells are extracted in the container order of the vertices, which follows the
+  // spatially sorted insertion order: neighbouring stars are then close in memory.
+  std::vector<std::pair<Rt::Vertex_handle, std::uint32_t>> order;  // (vertex, local index)
+  std::vector<char> present(n_own, 0);
   for (auto v = T.finite_vertices_begin(); v != T.finite_vertices_end(); ++v) {
     const std::uint64_t key = v->info().key;
     if (key_code(key, 0) != 0 || key_code(key, 1) != 0 || key_code(key, 2) != 0) continue;
     auto it = std::lower_bound(owned.begin(), owned.end(), key_index(key));
-    if (it != owned.end() && *it == key_index(key)) vh[it - owned.begin()] = v;
+    if (it != owned.end() && *it == key_index(key)) {
+      order.emplace_back(v, std::uint32_t(it - owned.begin()));
+      present[it - owned.begin()] = 1;
+    }
   }
+  for (std::size_t li = 0; li < n_own; ++li)
+    if (!present[li]) order.emplace_back(Rt::Vertex_handle(), std::uint32_t(li));
 
   const auto ortho = T.geom_traits().construct_weighted_circumcenter_3_object();
   std::vector<Tet> tets;
@@ -315,12 +325,10 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
   std::vector<Vec3> poly;
   const double slack = tol::kMarginSlackRelative * m * m;
 
-  for (std::size_t li = 0; li < n_own; ++li) {
+  for (const auto& [v, li] : order) {
     const std::uint32_t i = owned[li];
-    auto close_cell = [&]() {
-      out.face_begin.push_back(std::uint32_t(out.faces.size()));
-    };
-    Rt::Vertex_handle v = vh[li];
+    out.face_begin[li] = std::uint32_t(out.faces.size());
+    auto close_cell = [&, li = li]() { out.face_end[li] = std::uint32_t(out.faces.size()); };
     if (v == Rt::Vertex_handle()) {  // hidden point: empty power cell
       out.status[li] = kCellEmpty;
       if (P.open == OpenBoundary::Mark && P.has_open && visible_without_mirrors(P, i, m))
@@ -513,7 +521,7 @@ void run_block(const Prepared& P, const std::vector<std::uint32_t>& owned,
     out.status[li] = status;
     close_cell();
   }
-  out.face_begin.resize(n_own + 1);
+  std::sort(out.failed.begin(), out.failed.end());
 }
 
 }  // namespace
@@ -765,7 +773,7 @@ Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
     const BlockOut& r = results[ri];
     out.volume[i] = r.volume[li];
     out.status[i] = r.status[li];
-    total_faces += r.face_begin[li + 1] - r.face_begin[li];
+    total_faces += r.face_end[li] - r.face_begin[li];
   }
   std::vector<std::uint64_t> face_key;
   if (P.want_faces) {
@@ -777,7 +785,7 @@ Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
     if (P.alive[i] && P.want_faces) {
       const auto [ri, li] = where_cell[i];
       const BlockOut& r = results[ri];
-      for (std::uint32_t f = r.face_begin[li]; f < r.face_begin[li + 1]; ++f) {
+      for (std::uint32_t f = r.face_begin[li]; f < r.face_end[li]; ++f) {
         out.faces.push_back(r.faces[f]);
         face_key.push_back(r.face_key[f]);
         if (opt.polygons) {

@@ -8,8 +8,10 @@
 // so the figures are parsing/format costs, not disk speed.
 //
 // Usage: bench_io [--sizes 100000,1000000] [--dir /tmp/bench_io] [--reps 2]
+#include <sys/resource.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -100,6 +102,25 @@ void gzip_file(const std::string& in, const std::string& out) {
 
 double mb(std::uintmax_t bytes) { return static_cast<double>(bytes) / 1e6; }
 
+/// Peak resident memory (MB) of this process so far (Linux reports kB).
+double peak_rss_mb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;
+}
+
+/// Runs this program again as `self --child MODE FILE` (a fresh process, so its peak
+/// memory is that of one read alone) and returns the peak RSS it prints (MB).
+double child_peak_rss_mb(const std::string& self, const std::string& mode, const std::string& file) {
+  const std::string cmd = "'" + self + "' --child " + mode + " '" + file + "'";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  double v = -1;
+  if (std::fscanf(p, "%lf", &v) != 1) v = -1;
+  pclose(p);
+  return v;
+}
+
 void row(const char* what, std::size_t n, double seconds, double megabytes, const std::string& note) {
   std::printf("| %-34s | %8zu | %9.3f | %9.1f | %-34s |\n", what, n, seconds,
               megabytes > 0 ? megabytes / seconds : 0.0, note.c_str());
@@ -114,6 +135,19 @@ std::string ratio(const char* label, double ours, double peer) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--child") {
+    // Measurement child (see child_peak_rss_mb): one read, then print the peak RSS.
+    try {
+      const std::string mode = argv[2];
+      if (mode == "scan") pack::io::list_timesteps(argv[3]);
+      else if (mode == "last") pack::io::read_snapshot(argv[3]);
+      std::printf("%.1f\n", peak_rss_mb());
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_io child: %s\n", e.what());
+      return 1;
+    }
+  }
   std::vector<std::size_t> sizes = {100000, 1000000};
   std::string dir = (std::filesystem::temp_directory_path() / "bench_io").string();
   int reps = 2;
@@ -195,6 +229,30 @@ int main(int argc, char** argv) {
       for (const auto& p : {dump, gz, h5, raw}) std::filesystem::remove(p);
     }
     std::printf("\nFile sizes: %s", sizes_note.c_str());
+
+    // Streaming: the last frame of a 3-frame dump of the largest N, read in a fresh
+    // process. Peak memory should be about one parsed frame (N x 76 bytes of arrays plus
+    // validation tables), not the file; a timestep scan needs only the 1 MiB buffer.
+    const std::size_t nmax = *std::max_element(sizes.begin(), sizes.end());
+    const pack::Snapshot s = make_snapshot(nmax);
+    const std::string one = dir + "/stream_one.dump", three = dir + "/stream_three.dump";
+    pack::io::write_lammps_dump(one, s, {}, true);
+    {
+      std::ofstream out(three, std::ios::binary | std::ios::trunc);
+      for (int k = 0; k < 3; ++k) {
+        std::ifstream in(one, std::ios::binary);
+        out << in.rdbuf();
+      }
+    }
+    const std::string self = std::filesystem::canonical("/proc/self/exe").string();
+    const double base = child_peak_rss_mb(self, "idle", three);
+    const double scan = child_peak_rss_mb(self, "scan", three);
+    const double last = child_peak_rss_mb(self, "last", three);
+    std::printf("\nStreaming, N = %zu, 3 frames, file %.0f MB: peak RSS of a fresh process: "
+                "idle %.0f MB, timestep scan %.0f MB, read last frame %.0f MB\n",
+                nmax, mb(std::filesystem::file_size(three)), base, scan, last);
+    std::filesystem::remove(one);
+    std::filesystem::remove(three);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_io: %s\n", e.what());
     return pack::exit_code(e);

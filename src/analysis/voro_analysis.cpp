@@ -1,5 +1,6 @@
 #include "analysis/voro_analysis.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,7 +16,7 @@ namespace pack::analysis {
 
 Quantities parse_quantities(const std::string& list) {
   Quantities q;
-  q.volumes = false;
+  q.volumes = q.contacts = q.forces = false;
   std::stringstream ss(list);
   std::string item;
   bool any = false;
@@ -26,9 +27,18 @@ Quantities parse_quantities(const std::string& list) {
       q.volumes = true;
     } else if (item == "neighbours" || item == "neighbors") {
       q.volumes = q.neighbours = true;
+    } else if (item == "contacts" || item == "z" || item == "Z") {
+      q.contacts = true;
+    } else if (item == "forces") {
+      q.forces = q.forces_explicit = true;
+    } else if (item == "omega_s") {
+      q.volumes = q.omega_s = true;
+    } else if (item == "all") {
+      q.volumes = q.neighbours = q.contacts = q.forces = q.forces_explicit = q.omega_s = true;
     } else {
       throw InputError("--compute: unknown quantity '" + item +
-                       "' (expected a comma-separated list of: volumes, neighbours)");
+                       "' (expected a comma-separated list of: volumes, neighbours, contacts, "
+                       "forces, omega_s, all)");
     }
   }
   if (!any) throw InputError("--compute: empty list (expected e.g. volumes,neighbours)");
@@ -47,6 +57,8 @@ FrameResult analyze(const Snapshot& s, const AnalysisOptions& opt) {
     to.open = opt.open;
     to.threads = opt.threads;
     to.faces = true;
+    // Face polygons cost about as much again as the cells: only for the exact omega_s.
+    to.polygons = opt.what.omega_s && opt.structure.omega.method == voronoi::OmegaSMethod::Exact;
     auto t0 = std::chrono::steady_clock::now();
     r.cells = voronoi::tessellate(s, to);
     r.tessellation_seconds =
@@ -55,7 +67,31 @@ FrameResult analyze(const Snapshot& s, const AnalysisOptions& opt) {
     r.cell_stats = voronoi::cell_statistics(s, r.cells, r.region);
     r.warnings.insert(r.warnings.end(), r.cell_stats.warnings.begin(), r.cell_stats.warnings.end());
   }
+  const bool forces = opt.what.forces && (s.has_contacts || opt.what.forces_explicit);
+  if (opt.what.contacts || forces || opt.what.omega_s) {
+    structure::StructureOptions so = opt.structure;
+    so.contacts = opt.what.contacts;
+    so.force_balance = forces;
+    so.omega_s = opt.what.omega_s;
+    so.omega.threads = opt.threads;
+    r.structure = structure::analyze_structure(s, r.region.inside, r.has_cells ? &r.cells : nullptr, so);
+    r.has_structure = true;
+    r.warnings.insert(r.warnings.end(), r.structure.warnings.begin(), r.structure.warnings.end());
+  }
   return r;
+}
+
+std::vector<std::string> results_row(const Snapshot& s, const FrameResult& r) {
+  structure::ResultsRowInput in;
+  in.file = r.file;
+  in.frame = r.frame;
+  in.n_region = r.region.count;
+  in.phi = r.phi_region;
+  if (r.has_cells && r.cell_stats.n_cells > 0) {
+    in.phi_cells = r.cell_stats.phi_cells;
+    in.omega = r.cell_stats.omega;
+  }
+  return structure::results_row(s, in, r.structure);
 }
 
 namespace {
@@ -121,6 +157,40 @@ std::vector<SummaryField> summary_fields(const Snapshot& s, const FrameResult& r
     number("volume_sum_error", num(r.cells.volume_sum_error));
     number("tessellation_seconds", num(r.tessellation_seconds), "s");
   }
+  if (r.has_structure && r.structure.has_contacts) {
+    const auto& z = r.structure.z;
+    number("Z", num(z.Z));
+    number("Z_err", num(z.Z_err));
+    text("Z_criterion", r.structure.network.criterion_text());
+    number("n_Z0", num(z.n0));
+    number("n_Z1", num(z.n1));
+    number("n_Z2", num(z.n2));
+    number("n_rattlers", num(z.n_rattlers_region));
+  }
+  if (r.has_structure && r.structure.has_force_balance && r.structure.balance.has_forces) {
+    const auto& b = r.structure.balance;
+    number("N_n", num(b.N_n));
+    number("N_t", num(b.N_t));
+    number("N_T", num(b.N_T));
+    number("E_f", num(b.E_f));
+    number("E_t", num(b.E_t));
+    number("isostaticity", num(b.isostaticity));
+    number("f_sliding", num(b.frac_sliding));
+    if (b.rolling_known) number("f_rolling", num(b.frac_rolling));
+    if (b.twisting_known) number("f_twisting", num(b.frac_twisting));
+    number("f_implied", num(b.f));
+    number("g_implied", num(b.g));
+    number("Z_predicted", num(b.Z_predicted));
+  }
+  if (r.has_structure && r.structure.has_omega_s) {
+    const auto& d = r.structure.omega_s;
+    text("omega_s_method", d.method);
+    number("omega_s_mean", num(d.mean));
+    number("omega_s_mean_err", num(d.mean_err));
+    number("omega_s_cells", num(d.mean_cell_omega));
+    number("omega_s_particles", num(d.n_used));
+    number("omega_s_seconds", num(r.structure.omega_s_seconds), "s");
+  }
   number("n_warnings", num(r.warnings.size()));
   return f;
 }
@@ -146,6 +216,7 @@ std::string summary_text(const Snapshot& s, const FrameResult& r) {
       o << "check      |sum W - box volume| / box volume = " << short_num(r.cells.volume_sum_error) << "\n";
     o << "time       tessellation " << short_num(r.tessellation_seconds) << " s\n";
   }
+  if (r.has_structure) o << structure::structure_summary_text(r.structure);
   for (const auto& w : r.warnings) o << "warning    " << w << "\n";
   return o.str();
 }
@@ -171,6 +242,10 @@ std::vector<io::ExtraColumn> per_particle_columns(const Snapshot& s, const Frame
       flags.values[k] = r.cells.status[k];
     }
     for (auto* c : {&vol, &phi, &om, &faces, &flags}) cols.push_back(std::move(*c));
+  }
+  if (r.has_structure) {
+    auto more = structure::structure_columns(s, r.structure);
+    for (auto& c : more) cols.push_back(std::move(c));
   }
   return cols;
 }
@@ -299,12 +374,17 @@ void write_summaries(const std::string& path, const std::vector<std::vector<Summ
     f.commit();
     return;
   }
+  // Frames may differ in what they have (forces in one, not in another): the columns
+  // are the union in order of first appearance, missing values left empty.
   std::vector<std::string> names;
-  for (const auto& fld : rows[0]) names.push_back(fld.name);
+  for (const auto& row : rows)
+    for (const auto& fld : row)
+      if (std::find(names.begin(), names.end(), fld.name) == names.end()) names.push_back(fld.name);
   std::vector<std::vector<std::string>> table;
   for (const auto& row : rows) {
-    std::vector<std::string> t;
-    for (const auto& fld : row) t.push_back(fld.text);
+    std::vector<std::string> t(names.size());
+    for (const auto& fld : row)
+      t[std::find(names.begin(), names.end(), fld.name) - names.begin()] = fld.text;
     table.push_back(std::move(t));
   }
   io::write_csv(path, names, table, header_comments, overwrite);

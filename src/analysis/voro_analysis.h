@@ -9,6 +9,7 @@
 #include "core/snapshot.h"
 #include "io/snapshot_io.h"
 #include "voronoi/cell_statistics.h"
+#include "voronoi/structure_report.h"
 #include "voronoi/tessellation.h"
 
 namespace pack::analysis {
@@ -17,9 +18,16 @@ namespace pack::analysis {
 struct Quantities {
   bool volumes = true;     // radical Voronoi cells: W, faces, phi_cells, omega
   bool neighbours = false; // per-face table (needs volumes)
+  bool contacts = true;    // contact network, Z, P(Z): no tessellation needed
+  bool forces = true;      // force-balance counts (when the snapshot has contact forces)
+  /// forces was asked for by name: then a snapshot without a contact list is warned about;
+  /// by default the counts are simply skipped for such snapshots.
+  bool forces_explicit = false;
+  bool omega_s = false;    // P_>(omega_s) (needs the tessellation)
 };
 
-/// Parses "volumes,neighbours" (comma separated). Throws InputError naming --compute.
+/// Parses "volumes,neighbours,contacts,forces,omega_s" (comma separated; "z" is an alias
+/// of contacts, "all" selects everything). Throws InputError naming --compute.
 Quantities parse_quantities(const std::string& list);
 
 struct AnalysisOptions {
@@ -27,6 +35,8 @@ struct AnalysisOptions {
   Quantities what;
   voronoi::OpenBoundary open = voronoi::OpenBoundary::Clip;
   int threads = 1;
+  /// Contacts, force balance and omega_s settings; its on/off switches are set from `what`.
+  structure::StructureOptions structure;
 };
 
 /// Everything computed for one frame.
@@ -39,6 +49,8 @@ struct FrameResult {
   voronoi::Tessellation cells;
   voronoi::CellStatistics cell_stats;
   double tessellation_seconds = 0;
+  bool has_structure = false;
+  structure::StructureResult structure;
   std::vector<std::string> warnings;
 };
 
@@ -69,6 +81,9 @@ std::vector<io::ExtraColumn> per_particle_columns(const Snapshot& s, const Frame
 void write_per_particle(const std::string& path, std::string format, const Snapshot& s,
                         const FrameResult& r, const std::vector<std::string>& header_comments,
                         bool overwrite);
+
+/// The results row that fit-eos reads (structure::results_columns() order).
+std::vector<std::string> results_row(const Snapshot& s, const FrameResult& r);
 
 /// Writes the per-face table (id_i, id_j, area, h_ij, normal) as CSV.
 void write_neighbours(const std::string& path, const Snapshot& s, const FrameResult& r,

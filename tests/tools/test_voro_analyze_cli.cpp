@@ -140,3 +140,65 @@ TEST(VoroAnalyzeCli, BulkRegionOnOpenZBox) {
   EXPECT_NE(r.err.find("unbounded"), std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST(VoroAnalyzeCli, ContactsOnlySkipsTheTessellation) {
+  const std::string dir = fresh_temp_dir("zonly");
+  write_text(dir + "/sc.dump", sc_dump(4));
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --compute contacts --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_number(r.out, "Z"), 6);  // SC at contact (PHYSICS.md lattice table)
+  EXPECT_EQ(r.out.find("phi_cells"), std::string::npos);  // no tessellation was run
+  EXPECT_EQ(r.out.find("tessellation_seconds"), std::string::npos);
+  // A gap of 2e-4 radii, above the tolerance, gives Z = 0; a tolerance above the gap, 6.
+  std::string gapped = sc_dump(4);
+  for (std::size_t p; (p = gapped.find(" 0.5\n")) != std::string::npos;) gapped.replace(p, 5, " 0.4999\n");
+  write_text(dir + "/gap.dump", gapped);
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/gap.dump --compute contacts --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_number(r.out, "Z"), 0);
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/gap.dump --compute contacts --json --contact-tol 1e-3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_number(r.out, "Z"), 6);
+  fs::remove_all(dir);
+}
+
+TEST(VoroAnalyzeCli, ResultsRowsAppendInInputOrderForFitEos) {
+  const std::string dir = fresh_temp_dir("results");
+  write_text(dir + "/a.dump", sc_dump(3));
+  write_text(dir + "/b.dump", sc_dump(4));
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/a.dump " + dir + "/b.dump --threads 2 -q --results " +
+                       dir + "/results.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/a.dump -q --results " + dir + "/results.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_text(dir + "/results.csv");
+  EXPECT_NE(csv.find("file,frame,step,Ad,mu_f,w,r_p,rho_p,U0,N,phi,phi_cells,omega,Z,Z_err,Z_criterion,"
+                     "f_sliding,f_rolling,f_twisting"),
+            std::string::npos);
+  const auto a1 = csv.find("/a.dump,0,100,,,,,,,27,");
+  const auto b = csv.find("/b.dump,0,100,,,,,,,64,");
+  const auto a2 = csv.rfind("/a.dump,0,100,,,,,,,27,");
+  ASSERT_NE(a1, std::string::npos) << csv;
+  ASSERT_NE(b, std::string::npos) << csv;
+  EXPECT_LT(a1, b);
+  EXPECT_LT(b, a2);  // the second call appended
+  fs::remove_all(dir);
+}
+
+TEST(VoroAnalyzeCli, ExactOmegaSMeanEqualsOmegaOnTheLattice) {
+  const std::string dir = fresh_temp_dir("omegas");
+  write_text(dir + "/sc.dump", sc_dump(4));
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --compute volumes,omega_s --json " +
+                       "--omega-table " + dir + "/pgt.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Identity (PHYSICS.md): mean omega_s = W/V - 1 = 6/pi - 1 for the SC cube.
+  EXPECT_NEAR(json_number(r.out, "omega_s_mean"), 6 / std::numbers::pi - 1, 1e-10);
+  EXPECT_NEAR(json_number(r.out, "omega"), 6 / std::numbers::pi - 1, 1e-12);
+  const std::string table = read_text(dir + "/pgt.csv");
+  EXPECT_NE(table.find("omega_s,P_greater,P_greater_err,density"), std::string::npos);
+  // --omega-table without omega_s is refused before any work.
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --omega-table " + dir + "/x.csv");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_FALSE(fs::exists(dir + "/x.csv"));
+  fs::remove_all(dir);
+}

@@ -5,8 +5,12 @@
 
 #include <boost/program_options.hpp>
 #include <boost/version.hpp>
+#include <atomic>
 #include <cstdio>
+#include <exception>
 #include <iostream>
+#include <mutex>
+#include <thread>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,7 +18,10 @@
 #include "analysis/voro_analysis.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/version.h"
+#include "core/tolerances.h"
+#include "io/csv.h"
 #include "io/snapshot_io.h"
 
 namespace po = boost::program_options;
@@ -24,7 +31,10 @@ namespace {
 
 std::string command_line(int argc, char** argv) {
   std::string s;
-  for (int k = 0; k < argc; ++k) s += (k ? " " : "") + std::string(argv[k]);
+  for (int k = 0; k < argc; ++k) {
+    if (k) s += ' ';
+    s += argv[k];
+  }
   return s;
 }
 
@@ -45,10 +55,14 @@ int main(int argc, char** argv) {
       "dem-pack output). The summary goes to stdout, warnings and progress to stderr.\n\n"
       "Options");
   std::vector<std::string> inputs;
-  std::string region, compute = "volumes", open = "clip", output, format, neighbours, summary;
+  std::string region, compute, open = "clip", output, format, neighbours, summary, results;
+  std::string contacts = "auto", omega_method = "exact", omega_grid, omega_dirs = "fibonacci", omega_table;
+  std::string thresholds = "auto";
   long frame = -1, timestep = 0;
-  double bulk = -1;
-  int threads = 1;
+  double bulk = -1, contact_tol = 0, threshold_tol = 1e-3;
+  int threads = 1, rattlers = 0;
+  std::size_t omega_samples = 1000;
+  unsigned long seed = 1;
   // clang-format off
   opts.add_options()
     ("help,h", "print this help and exit")
@@ -62,17 +76,49 @@ int main(int argc, char** argv) {
                                    "units (either side may be empty = box bound)")
     ("bulk", po::value(&bulk), "bulk rule: exclude a layer of this many mean radii above the "
                                "floor and below the top surface (ignored with --region)")
-    ("compute", po::value(&compute)->default_value("volumes"),
-        "comma-separated quantities to compute: volumes (radical Voronoi cells: W, faces, "
-        "phi_cells, omega), neighbours (per-face table, implies volumes); only these are computed")
+    ("compute", po::value(&compute)->default_value("volumes,contacts,forces"),
+        "comma-separated quantities to compute, and only these: volumes (radical Voronoi "
+        "cells: W, faces, phi_cells, omega), neighbours (per-face table; implies volumes), "
+        "contacts (contact network, Z, P(Z); needs no tessellation), forces (force-balance "
+        "counts from the snapshot's contact forces; with the default list only for snapshots "
+        "that carry a contact list), "
+        "omega_s (P_>(omega_s); implies volumes), all")
+    ("contacts", po::value(&contacts)->default_value("auto"),
+        "contact criterion: auto (the snapshot's own contact list when it has one, else "
+        "geometric), snapshot (insist on the list), geometric (r_ij <= R_i + R_j + tol)")
+    ("contact-tol", po::value(&contact_tol)->default_value(pack::tol::kDefaultContactTolRadii),
+        "geometric contact tolerance tol, in units of the smaller radius of the pair")
+    ("rattlers", po::value(&rattlers)->default_value(0),
+        "remove rattlers iteratively: particles with fewer than this many contacts (e.g. 4 = "
+        "d+1 frictionless, 2 frictional); 0 = keep all (adhesive packings hold 1-2 contacts)")
+    ("thresholds", po::value(&thresholds)->default_value("auto"),
+        "which contacts are at the sliding/rolling/twisting limit: flags (stored by the DEM), "
+        "recompute (from the forces and mu_f, w), auto (flags when present)")
+    ("threshold-tol", po::value(&threshold_tol)->default_value(1e-3),
+        "relative tolerance of the threshold test |load| >= (1 - tol) limit (dimensionless)")
+    ("omega-s", po::value(&omega_method)->default_value("exact"),
+        "omega_s method: exact (closed-form face solid angles, no sampling error) or sampled")
+    ("omega-grid", po::value(&omega_grid),
+        "omega_s grid for P_> and the density: log:LO:HI:N or lin:LO:HI:N (dimensionless; "
+        "default log:1e-3:10:81)")
+    ("omega-samples", po::value(&omega_samples)->default_value(1000),
+        "sampled omega_s: directions per particle")
+    ("omega-directions", po::value(&omega_dirs)->default_value("fibonacci"),
+        "sampled omega_s: fibonacci (randomly rotated spherical Fibonacci set) or random")
+    ("seed", po::value(&seed)->default_value(1), "random seed of the sampled omega_s")
+    ("include-clipped", "omega_s: include cells clipped at an open wall (the wall acts as a face)")
+    ("omega-table", po::value(&omega_table),
+        "write P_>(omega_s) and the density on the grid as CSV (one frame)")
     ("open", po::value(&open)->default_value("clip"),
         "cells unbounded along an open axis: clip (clip to the box, flagged 'clipped') or mark "
         "(volume +inf, flagged 'unbounded', left out of averages)")
-    ("threads", po::value(&threads)->default_value(1), "worker threads (results are identical "
-                                                       "for any count)")
+    ("threads", po::value(&threads)->default_value(1),
+        "worker threads: several frames/files are analysed in parallel, a single frame uses "
+        "them inside the tessellation and omega_s (results identical for any count)")
     ("output,o", po::value(&output), "per-particle output file (id, type, x, y, z, radius, "
                                      "in_region, cell_volume [length^3], local_phi, omega, faces, "
-                                     "cell_flags); format from the extension or --format")
+                                     "cell_flags, Z, n_sliding, n_rolling, n_twisting, "
+                                     "omega_s moments); format from the extension or --format")
     ("format", po::value(&format), "per-particle format: csv (pandas: comment='#'), h5 (H5MD, "
                                    "extra arrays beside the positions) or dump (LAMMPS text "
                                    "dump with extra columns, for OVITO)")
@@ -80,6 +126,11 @@ int main(int argc, char** argv) {
                                            "[length^2], h_ij [length], outward normal")
     ("summary", po::value(&summary), "machine-readable summary, one row per frame: .json for "
                                      "JSON, else CSV")
+    ("results", po::value(&results),
+        "append one row per frame to this results CSV for fit-eos (file, frame, step, Ad, "
+        "mu_f, w, r_p, rho_p, U0, N, phi, phi_cells, omega, Z, Z_err, Z_criterion, "
+        "f_sliding, f_rolling, f_twisting); created if absent")
+    ("per-particle-moments", "per-particle mean and variance of omega_s in --output")
     ("json", "print the summary as JSON on stdout instead of text")
     ("force", "overwrite existing output files")
     ("quiet,q", "no warnings on stderr (they still appear in --summary as n_warnings)");
@@ -110,13 +161,44 @@ int main(int argc, char** argv) {
   const bool quiet = vm.count("quiet") > 0, force = vm.count("force") > 0;
   try {
     analysis::AnalysisOptions ao;
-    ao.what = analysis::parse_quantities(compute);
+    // The default list computes the force balance only for snapshots with a contact list.
+    if (!vm["compute"].defaulted()) ao.what = analysis::parse_quantities(compute);
     ao.threads = threads;
     if (threads < 1) throw InputError("--threads: expected a positive integer, found " + std::to_string(threads));
     if (open == "clip") ao.open = voronoi::OpenBoundary::Clip;
     else if (open == "mark") ao.open = voronoi::OpenBoundary::Mark;
     else throw InputError("--open: expected clip or mark, found '" + open + "'");
     if (!region.empty()) parse_z_range(region, "--region", ao.region);
+    auto& so = ao.structure;
+    if (contacts == "auto") so.contact.source = contacts::ContactSource::Auto;
+    else if (contacts == "snapshot") so.contact.source = contacts::ContactSource::Snapshot;
+    else if (contacts == "geometric") so.contact.source = contacts::ContactSource::Geometric;
+    else throw InputError("--contacts: expected auto, snapshot or geometric, found '" + contacts + "'");
+    so.contact.tol_radii = contact_tol;
+    if (rattlers < 0) throw InputError("--rattlers: expected 0 (keep all) or a positive contact count");
+    so.rattlers.remove = rattlers > 0;
+    so.rattlers.min_contacts = rattlers;
+    if (thresholds == "auto") so.balance.thresholds = contacts::ThresholdSource::Auto;
+    else if (thresholds == "flags") so.balance.thresholds = contacts::ThresholdSource::Flags;
+    else if (thresholds == "recompute") so.balance.thresholds = contacts::ThresholdSource::Recompute;
+    else throw InputError("--thresholds: expected auto, flags or recompute, found '" + thresholds + "'");
+    if (!(threshold_tol >= 0 && threshold_tol < 1))
+      throw InputError("--threshold-tol: expected a number in [0, 1), found " + std::to_string(threshold_tol));
+    so.balance.threshold_tol = threshold_tol;
+    if (omega_method == "exact") so.omega.method = voronoi::OmegaSMethod::Exact;
+    else if (omega_method == "sampled") so.omega.method = voronoi::OmegaSMethod::Sampled;
+    else throw InputError("--omega-s: expected exact or sampled, found '" + omega_method + "'");
+    if (!omega_grid.empty()) so.omega.grid = voronoi::parse_grid(omega_grid, "--omega-grid");
+    if (omega_samples < 1) throw InputError("--omega-samples: expected a positive number of directions");
+    so.omega.samples = omega_samples;
+    if (omega_dirs == "fibonacci") so.omega.directions = voronoi::DirectionSet::Fibonacci;
+    else if (omega_dirs == "random") so.omega.directions = voronoi::DirectionSet::Random;
+    else throw InputError("--omega-directions: expected fibonacci or random, found '" + omega_dirs + "'");
+    so.omega.seed = seed;
+    so.omega.include_clipped = vm.count("include-clipped") > 0;
+    so.omega.particle_moments = vm.count("per-particle-moments") > 0;
+    if (!omega_table.empty() && !ao.what.omega_s)
+      throw InputError("--omega-table needs omega_s: add it to --compute");
     if (vm.count("bulk")) ao.region.bulk_radii = bulk;
     io::FrameSelection sel;
     if (vm.count("all-frames")) sel.all = true;
@@ -125,39 +207,89 @@ int main(int argc, char** argv) {
     if (!neighbours.empty() && !ao.what.volumes)
       throw InputError("--neighbours needs the tessellation: add volumes to --compute");
     // Check outputs before the long work, so a bad path fails in a second, not after it.
-    for (const auto* p : {&output, &neighbours, &summary})
+    for (const auto* p : {&output, &neighbours, &summary, &omega_table})
       if (!p->empty()) check_writable(*p, force);
 
     const std::vector<std::string> header = {
         "voro-analyze " + std::string(PACK_VERSION), "command: " + command_line(argc, argv),
         "lengths in the snapshot's unit (SI metres for dem-pack output)"};
-    std::vector<std::vector<analysis::SummaryField>> rows;
-    std::size_t n_frames = 0, n_warnings = 0;
+    // Read every selected frame first (I/O is sequential), then analyse the frames in
+    // parallel; results are collected by frame and reported in input order.
+    struct Item {
+      std::string path;
+      Snapshot snapshot;
+      long frame = 0;
+    };
+    std::vector<Item> items;
     for (const auto& path : inputs) {
       std::vector<Snapshot> frames = io::read_snapshots(path, sel);
-      for (std::size_t fi = 0; fi < frames.size(); ++fi) {
-        const Snapshot& s = frames[fi];
-        analysis::FrameResult r = analysis::analyze(s, ao);
-        r.file = path;
-        r.frame = static_cast<long>(fi);
-        if (auto idx = s.metadata.find("frame_index"); idx != s.metadata.end()) r.frame = std::stol(idx->second);
-        ++n_frames;
-        n_warnings += r.warnings.size();
-        if (!quiet)
-          for (const auto& w : r.warnings) std::fprintf(stderr, "voro-analyze: warning: %s: %s\n", path.c_str(), w.c_str());
-        if (!vm.count("json")) std::cout << analysis::summary_text(s, r) << (inputs.size() + frames.size() > 2 ? "\n" : "");
-        rows.push_back(analysis::summary_fields(s, r));
-        const bool single = inputs.size() == 1 && frames.size() == 1;
-        if ((!output.empty() || !neighbours.empty()) && !single)
-          throw InputError("--output/--neighbours write one frame: select a single frame of a single file");
-        if (!output.empty()) analysis::write_per_particle(output, format, s, r, header, force);
-        if (!neighbours.empty()) analysis::write_neighbours(neighbours, s, r, header, force);
+      for (auto& f : frames) {
+        Item it{path, std::move(f), 0};
+        // The readers name the frame in `source` as "<path> frame <k>".
+        auto pos = it.snapshot.source.rfind(" frame ");
+        if (pos != std::string::npos) it.frame = std::stol(it.snapshot.source.substr(pos + 7));
+        items.push_back(std::move(it));
       }
+    }
+    const bool single = items.size() == 1;
+    if ((!output.empty() || !neighbours.empty() || !omega_table.empty()) && !single)
+      throw InputError("--output, --neighbours and --omega-table write one frame: select a single frame of a "
+                       "single file");
+    std::vector<analysis::FrameResult> res(items.size());
+    std::vector<std::exception_ptr> failed(items.size());
+    const int workers = single ? 1 : std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
+    if (!single) ao.threads = 1;  // parallel over frames, not inside one
+    Progress progress("voro-analyze", static_cast<double>(items.size()), !quiet && !single);
+    std::atomic<std::size_t> next{0}, done{0};
+    std::mutex progress_mutex;
+    auto work = [&] {
+      for (std::size_t k; (k = next.fetch_add(1)) < items.size();) {
+        try {
+          res[k] = analysis::analyze(items[k].snapshot, ao);
+          res[k].file = items[k].path;
+          res[k].frame = items[k].frame;
+        } catch (...) {
+          failed[k] = std::current_exception();
+        }
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress.update(static_cast<double>(++done), std::to_string(done.load()) + "/" + std::to_string(items.size()) + " frames");
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    progress.finish();
+    for (auto& f : failed)
+      if (f) std::rethrow_exception(f);
+
+    std::vector<std::vector<analysis::SummaryField>> rows;
+    std::vector<std::vector<std::string>> result_rows;
+    std::size_t n_warnings = 0;
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const Snapshot& s = items[k].snapshot;
+      const analysis::FrameResult& r = res[k];
+      n_warnings += r.warnings.size();
+      if (!quiet)
+        for (const auto& w : r.warnings)
+          std::fprintf(stderr, "voro-analyze: warning: %s: %s\n", s.source.c_str(), w.c_str());
+      if (!vm.count("json")) std::cout << analysis::summary_text(s, r) << (single ? "" : "\n");
+      rows.push_back(analysis::summary_fields(s, r));
+      if (!results.empty()) result_rows.push_back(analysis::results_row(s, r));
+    }
+    if (single) {
+      const Snapshot& s = items[0].snapshot;
+      if (!output.empty()) analysis::write_per_particle(output, format, s, res[0], header, force);
+      if (!neighbours.empty()) analysis::write_neighbours(neighbours, s, res[0], header, force);
+      if (!omega_table.empty())
+        structure::write_omega_s_table(omega_table, res[0].structure.omega_s, header, force);
     }
     if (vm.count("json")) std::cout << analysis::summary_json(rows);
     if (!summary.empty()) analysis::write_summaries(summary, rows, header, force);
+    if (!results.empty())
+      io::write_csv(results, structure::results_columns(), result_rows, header, force, /*append=*/true);
     if (!quiet && n_warnings)
-      std::fprintf(stderr, "voro-analyze: %zu warning(s) over %zu frame(s)\n", n_warnings, n_frames);
+      std::fprintf(stderr, "voro-analyze: %zu warning(s) over %zu frame(s)\n", n_warnings, items.size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "voro-analyze: error: %s\n", e.what());
     return exit_code(e);

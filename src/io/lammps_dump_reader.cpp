@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 
 #include "core/errors.h"
@@ -415,6 +416,8 @@ struct LammpsDumpReader::Impl {
             s.id[k] = id = v;
             id_read = true;
           } else {
+            if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+              bad_field(h, c, t, "an integer type within the int range");
             s.type[k] = static_cast<int>(v);
           }
           ++c;

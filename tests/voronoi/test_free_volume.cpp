@@ -335,6 +335,23 @@ TEST(ExactDistribution, RegionMeanAndDensity) {
   }
 }
 
+// Per-particle variance of omega_s: the exact l^6 fan integral against many sampled
+// directions (1e5 rotated Fibonacci directions: relative error well below 1e-4).
+TEST(ExactDistribution, ParticleVarianceMatchesSampling) {
+  Fake f = random_cells(5, 17);
+  OmegaSOptions ex;
+  ex.particle_moments = true;
+  OmegaSDistribution e = omega_s_distribution(f.s, f.t, {}, ex);
+  OmegaSOptions sm = ex;
+  sm.method = OmegaSMethod::Sampled;
+  sm.samples = 100000;
+  OmegaSDistribution d = omega_s_distribution(f.s, f.t, {}, sm);
+  for (std::size_t i = 0; i < f.s.size(); ++i) {
+    EXPECT_NEAR(d.particle_mean[i], e.particle_mean[i], 1e-4 * (1 + e.particle_mean[i]));
+    EXPECT_NEAR(d.particle_variance[i], e.particle_variance[i], 3e-4 * e.particle_variance[i]);
+  }
+}
+
 TEST(ExactDistribution, ThreadCountDoesNotChangeResults) {
   Fake f = random_cells(300, 5);
   OmegaSOptions opt;

@@ -91,8 +91,8 @@ std::vector<Distribution> read_distributions(const std::string& path) {
       it = out.end() - 1;
     } else if (!same_value(it->z, z)) {
       throw InputError(where + ": column 'Z': curve Ad=" + std::to_string(ad) +
-                       ", mu_f=" + std::to_string(mu) + " has Z " + std::to_string(it->z) +
-                       " at " + it->where + " and " + std::to_string(z) + " here");
+                       ", mu_f=" + std::to_string(mu) + " has Z " + std::to_string(it->z) + " at " +
+                       it->where + " and " + std::to_string(z) + " here");
     }
     it->omega_s.push_back(w);
     it->p_gt.push_back(p);
@@ -205,10 +205,10 @@ FitResult fit_collapse(const std::vector<Distribution>& curves, const FitOptions
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   for (const auto& p : pts)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CollapseResidual, 1, 4>(
-                                 new CollapseResidual{p.omega_s, p.z, p.p,
-                                                      weighted ? 1.0 / p.sigma : 1.0}),
-                             loss.get(), x.data());
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CollapseResidual, 1, 4>(
+            new CollapseResidual{p.omega_s, p.z, p.p, weighted ? 1.0 / p.sigma : 1.0}),
+        loss.get(), x.data());
   auto out = detail::solve_block(problem, x.data(), 4, bounds, fixed, o);
   for (const auto& p : pts) {
     const double y = p.omega_s * std::pow(p.z, x[1]);

@@ -1,5 +1,7 @@
 // Models 3 and 4: the counting formula Z = 6 (1 + f1)/(1 + 2 f2 + 3 g) (seed Eq. ZmiuAd)
 // fitted for k (least adhesive group, g = 0) and for g(mu_f, Ad) on all points.
+#include "theory/counting.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -7,7 +9,6 @@
 #include "fits/fit_common.h"
 #include "fits/models.h"
 #include "fits/solve_internal.h"
-#include "theory/counting.h"
 
 namespace pack::fits {
 
@@ -25,10 +26,9 @@ struct CountingResidual {
   bool operator()(const T* p, T* r) const {
     const T k2 = single_k ? p[0] : p[1];
     const T zero(0.0);
-    const T model = with_g ? theory::coordination_kernel(T(mu), T(ad), p[0], k2, p[2], p[3],
-                                                          p[4], p[5], p[6])
-                           : theory::coordination_kernel(T(mu), T(ad), p[0], k2, zero,
-                                                          p[3], p[4], p[5], p[6]);
+    const T model =
+        with_g ? theory::coordination_kernel(T(mu), T(ad), p[0], k2, p[2], p[3], p[4], p[5], p[6])
+               : theory::coordination_kernel(T(mu), T(ad), p[0], k2, zero, p[3], p[4], p[5], p[6]);
     r[0] = (T(z) - model) * inv_sigma;
     return true;
   }
@@ -39,8 +39,8 @@ struct CountPoint {
 };
 
 double model_z(const CountPoint& q, const std::vector<double>& x, bool single, bool with_g) {
-  return theory::coordination_kernel(q.mu, q.ad, x[0], single ? x[0] : x[1],
-                                     with_g ? x[2] : 0.0, x[3], x[4], x[5], x[6]);
+  return theory::coordination_kernel(q.mu, q.ad, x[0], single ? x[0] : x[1], with_g ? x[2] : 0.0,
+                                     x[3], x[4], x[5], x[6]);
 }
 
 double sse(const std::vector<CountPoint>& pts, const std::vector<double>& x, bool single,
@@ -55,13 +55,13 @@ double sse(const std::vector<CountPoint>& pts, const std::vector<double>& x, boo
 
 // c1 <= 1: g is the fraction of contacts carrying torques (N_T = 3/2 N Z g, seed), so
 // g <= 1 and Z >= 2 (ALP) at any mu_f, Ad.
-const std::vector<Bound> kBounds{{1e-8, 1e8}, {1e-8, 1e8}, {0.0, 1.0}, {1e-8, 1e8},
+const std::vector<Bound> kBounds{{1e-8, 1e8},   {1e-8, 1e8}, {0.0, 1.0},   {1e-8, 1e8},
                                  {1e-3, 100.0}, {1e-8, 1e8}, {1e-3, 100.0}};
 
-FitResult solve_counting(const std::vector<CountPoint>& pts, std::vector<std::vector<double>> starts,
-                         const std::vector<bool>& fixed, bool single, bool with_g,
-                         const std::string& fit, const std::string& formula,
-                         const FitOptions& o) {
+FitResult solve_counting(const std::vector<CountPoint>& pts,
+                         std::vector<std::vector<double>> starts, const std::vector<bool>& fixed,
+                         bool single, bool with_g, const std::string& fit,
+                         const std::string& formula, const FitOptions& o) {
   FitResult r;
   r.fit = fit;
   r.formula = formula;
@@ -133,7 +133,8 @@ FitResult solve_counting(const std::vector<CountPoint>& pts, std::vector<std::ve
   auto out = detail::solve_block(problem, x.data(), kP, kBounds, held, o, true);
   if (!best_out.converged) out.converged = out.converged && best_out.converged;
   for (const auto& q : pts)
-    r.residuals.push_back({q.mu, q.z, r.weighted ? q.sigma : 1.0, model_z(q, x, single, with_g), q.ad});
+    r.residuals.push_back(
+        {q.mu, q.z, r.weighted ? q.sigma : 1.0, model_z(q, x, single, with_g), q.ad});
   std::vector<bool> shown = fixed;
   detail::finish(r, out, kNames, x, kBounds, shown, report);
   return r;
@@ -171,11 +172,11 @@ FitResult friction_points(const std::vector<CountPoint>& pts, bool separate, con
   return r;
 }
 
-FitResult adhesion_points(const std::vector<CountPoint>& pts, double k1, double k2,
-                          bool separate, bool joint, const FitOptions& o) {
+FitResult adhesion_points(const std::vector<CountPoint>& pts, double k1, double k2, bool separate,
+                          bool joint, const FitOptions& o) {
   std::vector<std::vector<double>> starts;
-  const std::vector<double> a1s{0.01, 0.1, 1, 10}, b1s{0.5, 2}, a2s{1, 10, 100},
-      b2s{0.5, 1, 2}, c1s{0.5, 0.95};
+  const std::vector<double> a1s{0.01, 0.1, 1, 10}, b1s{0.5, 2}, a2s{1, 10, 100}, b2s{0.5, 1, 2},
+      c1s{0.5, 0.95};
   for (double a1 : a1s)
     for (double b1 : b1s)
       for (double a2 : a2s)

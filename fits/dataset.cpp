@@ -17,8 +17,7 @@ bool same_value(double a, double b) {
 namespace {
 
 struct Columns {
-  std::optional<std::size_t> ad, mu, phi, z, phi_err, z_err, omega, omega_err, w, r_p, rho_p,
-      u0;
+  std::optional<std::size_t> ad, mu, phi, z, phi_err, z_err, omega, omega_err, w, r_p, rho_p, u0;
 };
 
 Columns find_columns(const io::CsvTable& t) {
@@ -99,8 +98,7 @@ DataPoint parse_row(const io::CsvTable& t, const Columns& c, std::size_t r) {
   return p;
 }
 
-double mean_error(const std::vector<DataPoint>& g, double DataPoint::*val,
-                  double DataPoint::*err) {
+double mean_error(const std::vector<DataPoint>& g, double DataPoint::*val, double DataPoint::*err) {
   const double n = static_cast<double>(g.size());
   bool all = true;
   double s2 = 0, mean = 0;
@@ -183,8 +181,8 @@ Dataset read_results(const std::vector<std::string>& paths, bool skip_bad) {
     }
   }
   if (rows.empty())
-    throw InputError(paths.front() + ": no usable data rows (" + std::to_string(read) +
-                     " read, " + std::to_string(skipped) + " bad)");
+    throw InputError(paths.front() + ": no usable data rows (" + std::to_string(read) + " read, " +
+                     std::to_string(skipped) + " bad)");
   Dataset d = aggregate(std::move(rows));
   d.rows_read = read;
   d.rows_skipped = skipped;

@@ -22,11 +22,11 @@ struct DataPoint {
 };
 
 struct Dataset {
-  std::vector<DataPoint> points;       // sorted by (Ad, mu_f)
+  std::vector<DataPoint> points;  // sorted by (Ad, mu_f)
   int rows_read = 0;
-  int rows_skipped = 0;                // bad rows dropped with --skip-bad
-  int points_averaged = 0;             // points made from more than one row
-  std::vector<std::string> messages;   // one per skipped row, and notes
+  int rows_skipped = 0;               // bad rows dropped with --skip-bad
+  int points_averaged = 0;            // points made from more than one row
+  std::vector<std::string> messages;  // one per skipped row, and notes
 };
 
 /// Reads and validates rows. Accepted columns (exact names, others ignored): Ad, mu_f,

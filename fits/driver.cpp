@@ -14,11 +14,16 @@ FitSelection parse_selection(const std::string& list) {
   std::stringstream ss(list);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item == "limits") s.limits = true;
-    else if (item == "eos") s.eos = true;
-    else if (item == "k") s.k = true;
-    else if (item == "g") s.g = true;
-    else if (item == "collapse") s.collapse = true;
+    if (item == "limits")
+      s.limits = true;
+    else if (item == "eos")
+      s.eos = true;
+    else if (item == "k")
+      s.k = true;
+    else if (item == "g")
+      s.g = true;
+    else if (item == "collapse")
+      s.collapse = true;
     else
       throw InputError("--fits: unknown fit '" + item +
                        "' (expected all or a comma list of limits, eos, k, g, collapse)");
@@ -69,7 +74,9 @@ FitReport run_fits(const Dataset& data, const std::vector<Distribution>& distrib
     }
     const double n = static_cast<double>(rep.plateaus.size());
     rep.z_max_mean = s / n;
-    rep.z_max_spread = n > 1 ? std::sqrt(std::max(0.0, (s2 - n * rep.z_max_mean * rep.z_max_mean) / (n - 1))) : 0.0;
+    rep.z_max_spread =
+        n > 1 ? std::sqrt(std::max(0.0, (s2 - n * rep.z_max_mean * rep.z_max_mean) / (n - 1)))
+              : 0.0;
   }
 
   if (o.select.eos) {
@@ -87,9 +94,9 @@ FitReport run_fits(const Dataset& data, const std::vector<Distribution>& distrib
   if (need_k) {
     rep.k = fit_friction(data, groups.front(), o.separate_k, o.fit);
     if (groups.front().ad > 0.1)
-      rep.k->warnings.push_back("the least adhesive group has Ad = " +
-                                std::to_string(groups.front().ad) +
-                                ": k assumes g(mu, Ad) = 0 there (use --joint-k to fit k with g)");
+      rep.k->warnings.push_back(
+          "the least adhesive group has Ad = " + std::to_string(groups.front().ad) +
+          ": k assumes g(mu, Ad) = 0 there (use --joint-k to fit k with g)");
     k1 = rep.k->value("k1");
     k2 = o.separate_k ? rep.k->value("k2") : k1;
     if (!rep.k->usable && o.select.g && !o.joint_k)
@@ -180,7 +187,8 @@ theory::AdhesionParams FittedModel::adhesion() const {
   return {theta_(2), theta_(3), theta_(4), theta_(5), theta_(6)};
 }
 
-FittedModel::Prediction FittedModel::evaluate(const Eigen::VectorXd& t, double mu, double ad) const {
+FittedModel::Prediction FittedModel::evaluate(const Eigen::VectorXd& t, double mu,
+                                              double ad) const {
   Prediction p;
   p.mu_f = mu;
   p.ad = ad;
@@ -233,8 +241,7 @@ FittedModel::Prediction FittedModel::predict(double mu, double ad) const {
 }
 
 std::vector<double> log_grid(double lo, double hi, int n) {
-  if (!(lo > 0) || !(hi >= lo) || n < 1)
-    throw InputError("grid: expected 0 < lo <= hi and n >= 1");
+  if (!(lo > 0) || !(hi >= lo) || n < 1) throw InputError("grid: expected 0 < lo <= hi and n >= 1");
   std::vector<double> v;
   for (int i = 0; i < n; ++i)
     v.push_back(n == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));

@@ -36,9 +36,9 @@ struct DriverOptions {
 /// Everything the driver produced.
 struct FitReport {
   std::vector<Plateau> plateaus;
-  std::vector<FitResult> limits;    // phi_max, phi_min, Z_min (Z_max: mean, see below)
+  std::vector<FitResult> limits;            // phi_max, phi_min, Z_min (Z_max: mean, see below)
   double z_max_mean = 0, z_max_spread = 0;  // Z_max "stays near 6": mean and std dev
-  std::vector<FitResult> eos;       // one per Ad group
+  std::vector<FitResult> eos;               // one per Ad group
   std::optional<FitResult> k;
   std::optional<FitResult> g;
   std::vector<FitResult> collapse;  // one per Ad of the distributions
@@ -71,7 +71,7 @@ class FittedModel {
     double z = 0, z_err = 0;
     double omega = 0, omega_err = 0;
     double phi = 0, phi_err = 0;
-    bool extrapolated = false;  // Ad outside the fitted EOS groups (C, gamma held)
+    bool extrapolated = false;    // Ad outside the fitted EOS groups (C, gamma held)
     bool errors_partial = false;  // some fit used had no covariance: errors understated
   };
   /// Prediction at (mu_f, Ad) with 1-sigma errors from J Sigma J^T (central

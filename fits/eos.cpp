@@ -1,12 +1,13 @@
 // Model 2: equation of state omega = C(Ad) Z^-gamma(Ad) per Ad group (seed Eq. EOS),
 // nonlinear least squares in omega.
+#include "theory/eos.h"
+
 #include <cmath>
 #include <cstdio>
 
 #include "fits/fit_common.h"
 #include "fits/models.h"
 #include "fits/solve_internal.h"
-#include "theory/eos.h"
 
 namespace pack::fits {
 
@@ -78,8 +79,8 @@ FitResult fit_eos_points(const std::vector<EosPoint>& pts, double ad, const FitO
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   for (const auto& p : pts)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EosResidual, 1, 2>(new EosResidual{
-                                 p.z, p.omega, r.weighted ? 1.0 / p.sigma : 1.0}),
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EosResidual, 1, 2>(
+                                 new EosResidual{p.z, p.omega, r.weighted ? 1.0 / p.sigma : 1.0}),
                              loss.get(), x.data());
   auto out = detail::solve_block(problem, x.data(), 2, bounds, fixed, o);
   for (const auto& p : pts)

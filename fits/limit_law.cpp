@@ -100,16 +100,16 @@ std::vector<Plateau> plateaus(const Dataset& data, const PlateauRule& rule,
       low.push_back(data.points[g.index.front()]);
       p.low_fallback = true;
       if (warnings)
-        warnings->push_back("Ad=" + std::string(ad) + ": no point with mu_f <= " +
-                            std::to_string(rule.mu_low) +
+        warnings->push_back("Ad=" + std::string(ad) +
+                            ": no point with mu_f <= " + std::to_string(rule.mu_low) +
                             "; upper limits taken from the lowest mu_f point");
     }
     if (high.empty()) {
       high.push_back(data.points[g.index.back()]);
       p.high_fallback = true;
       if (warnings)
-        warnings->push_back("Ad=" + std::string(ad) + ": no point with mu_f >= " +
-                            std::to_string(rule.mu_high) +
+        warnings->push_back("Ad=" + std::string(ad) +
+                            ": no point with mu_f >= " + std::to_string(rule.mu_high) +
                             "; lower limits taken from the highest mu_f point");
     }
     // Averaging the plateau points is the same operation as averaging repeats.
@@ -180,10 +180,9 @@ FitResult fit_limit_law(const XYPoints& pts, const std::string& name, const FitO
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   for (std::size_t i = 0; i < pts.size(); ++i)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<LimitLawResidual, 1, 3>(
-            new LimitLawResidual{pts.x[i], pts.y[i], std::sqrt(w[i])}),
-        loss.get(), x.data());
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LimitLawResidual, 1, 3>(
+                                 new LimitLawResidual{pts.x[i], pts.y[i], std::sqrt(w[i])}),
+                             loss.get(), x.data());
   auto out = detail::solve_block(problem, x.data(), 3, bounds, fixed, o);
   for (std::size_t i = 0; i < pts.size(); ++i)
     r.residuals.push_back({pts.x[i], pts.y[i], 1.0 / std::sqrt(w[i]),

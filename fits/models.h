@@ -32,7 +32,7 @@ struct Plateau {
   double ad = 0;
   double phi_max = 0, phi_max_err = 0, z_max = 0, z_max_err = 0;
   double phi_min = 0, phi_min_err = 0, z_min = 0, z_min_err = 0;
-  int n_low = 0, n_high = 0;           // points averaged
+  int n_low = 0, n_high = 0;  // points averaged
   bool low_fallback = false, high_fallback = false;
 };
 

@@ -45,8 +45,7 @@ struct Writer {
 std::string script_head(const std::string& name, const std::string& title) {
   std::ostringstream s;
   s << "# " << title << "\n# Written by fit-eos --plot; data files are beside this script.\n"
-    << "# Render: gnuplot " << name << ".gp  (makes " << name << ".png and " << name
-    << ".svg)\n"
+    << "# Render: gnuplot " << name << ".gp  (makes " << name << ".png and " << name << ".svg)\n"
     << "if (!exists(\"out\")) out = \"" << name << "\"\n"
     << "set key outside right\nset grid\n";
   return s.str();
@@ -61,12 +60,11 @@ std::string script_tail() {
 }  // namespace
 
 std::vector<std::string> write_plots(const std::string& dir, const Dataset& data,
-                                     const FitReport& rep, const FittedModel* model,
-                                     bool overwrite, bool render) {
+                                     const FitReport& rep, const FittedModel* model, bool overwrite,
+                                     bool render) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir))
-    throw OutputError(dir + ": cannot create the plot directory");
+  if (!fs::is_directory(dir)) throw OutputError(dir + ": cannot create the plot directory");
   Writer w{dir, overwrite, {}};
   const auto groups = group_by_ad(data);
 
@@ -114,12 +112,11 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
       << "set xlabel '{/Symbol m}_f'\nset ylabel '" << ylabel << "'\n";
     s << "plot ";
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      s << (g ? ", \\\n     " : "") << "'data.dat' index " << g << " using 1:" << col << ":"
-        << ecol << " with yerrorbars pt 7 lc " << g + 1 << " title '" << ad_label(groups[g].ad)
-        << "'";
+      s << (g ? ", \\\n     " : "") << "'data.dat' index " << g << " using 1:" << col << ":" << ecol
+        << " with yerrorbars pt 7 lc " << g + 1 << " title '" << ad_label(groups[g].ad) << "'";
       if (have_model)
-        s << ", \\\n     'model.dat' index " << g << " using 1:" << mcol
-          << " with lines lc " << g + 1 << " notitle";
+        s << ", \\\n     'model.dat' index " << g << " using 1:" << mcol << " with lines lc "
+          << g + 1 << " notitle";
     }
     s << "\n" << script_tail();
     w.put(name + ".gp", s.str());
@@ -133,9 +130,9 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
     l << "# Ad phi_max phi_max_err phi_min phi_min_err Z_max Z_max_err Z_min Z_min_err\n";
     double ad_max = 0;
     for (const auto& p : rep.plateaus) {
-      l << num(p.ad) << " " << num(p.phi_max) << " " << num(p.phi_max_err) << " "
-        << num(p.phi_min) << " " << num(p.phi_min_err) << " " << num(p.z_max) << " "
-        << num(p.z_max_err) << " " << num(p.z_min) << " " << num(p.z_min_err) << "\n";
+      l << num(p.ad) << " " << num(p.phi_max) << " " << num(p.phi_max_err) << " " << num(p.phi_min)
+        << " " << num(p.phi_min_err) << " " << num(p.z_max) << " " << num(p.z_max_err) << " "
+        << num(p.z_min) << " " << num(p.z_min_err) << "\n";
       ad_max = std::max(ad_max, p.ad);
     }
     w.put("limits.dat", l.str());
@@ -211,13 +208,14 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
       s << "set xlabel 'Z'\nset ylabel '{/Symbol f}'\n";
     const int ycol = loglog ? 6 : 2;  // data.dat column
     const int ecol = loglog ? 2 : 3;  // eos.dat / swm.dat column
-    s << "plot 'swm.dat' using 1:" << ecol << " with lines lw 2 lc rgb 'black' title 'Song et al. 2008'";
+    s << "plot 'swm.dat' using 1:" << ecol
+      << " with lines lw 2 lc rgb 'black' title 'Song et al. 2008'";
     for (std::size_t g = 0; g < groups.size(); ++g)
       s << ", \\\n     'data.dat' index " << g << " using 4:" << ycol << " with points pt 7 lc "
         << g + 1 << " title '" << ad_label(groups[g].ad) << "'";
     for (std::size_t i = 0; i < eos_titles.size(); ++i)
-      s << ", \\\n     'eos.dat' index " << i << " using 1:" << ecol
-        << " with lines dt 2 lc " << i + 1 << " title 'EOS " << eos_titles[i] << "'";
+      s << ", \\\n     'eos.dat' index " << i << " using 1:" << ecol << " with lines dt 2 lc "
+        << i + 1 << " title 'EOS " << eos_titles[i] << "'";
     if (!loglog)
       s << ", \\\n     'states.dat' using 2:3:1 with labels point pt 4 ps 2 offset 1.5,0.8 "
            "notitle";

@@ -15,7 +15,7 @@ namespace pack::fits {
 /// lines of Z(mu_f) and phi(mu_f)). Returns the files written. Throws OutputError when a
 /// file exists and !overwrite, or gnuplot is missing or fails (its log is quoted).
 std::vector<std::string> write_plots(const std::string& dir, const Dataset& data,
-                                     const FitReport& rep, const FittedModel* model,
-                                     bool overwrite, bool render = true);
+                                     const FitReport& rep, const FittedModel* model, bool overwrite,
+                                     bool render = true);
 
 }  // namespace pack::fits

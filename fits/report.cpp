@@ -27,10 +27,18 @@ std::string jstr(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char b[8];
@@ -54,7 +62,8 @@ void json_param(std::ostream& out, const Parameter& p) {
 }
 
 void json_fit(std::ostream& out, const FitResult& r, const std::string& ind) {
-  out << "{\n" << ind << "  \"fit\": " << jstr(r.fit) << ", \"group\": " << jstr(r.group)
+  out << "{\n"
+      << ind << "  \"fit\": " << jstr(r.fit) << ", \"group\": " << jstr(r.group)
       << ", \"Ad\": " << (r.group_ad >= 0 ? jnum(r.group_ad) : "null") << ",\n"
       << ind << "  \"formula\": " << jstr(r.formula) << ",\n"
       << ind << "  \"parameters\": [";
@@ -81,9 +90,9 @@ void json_fit(std::ostream& out, const FitResult& r, const std::string& ind) {
       << ", \"weighted\": " << jbool(r.weighted) << ",\n"
       << ind << "  \"converged\": " << jbool(r.converged) << ", \"usable\": " << jbool(r.usable)
       << ", \"iterations\": " << r.iterations << ", \"termination\": " << jstr(r.termination)
-      << ",\n" << ind << "  \"warnings\": [";
-  for (std::size_t i = 0; i < r.warnings.size(); ++i)
-    out << (i ? ", " : "") << jstr(r.warnings[i]);
+      << ",\n"
+      << ind << "  \"warnings\": [";
+  for (std::size_t i = 0; i < r.warnings.size(); ++i) out << (i ? ", " : "") << jstr(r.warnings[i]);
   out << "],\n" << ind << "  \"residuals\": [";
   for (std::size_t i = 0; i < r.residuals.size(); ++i) {
     const auto& q = r.residuals[i];
@@ -112,26 +121,27 @@ void write_json(const std::string& path, const RunInfo& info, const Dataset& dat
       << ",\n  \"command_line\": " << jstr(info.command_line) << ",\n  \"inputs\": [";
   for (std::size_t i = 0; i < info.inputs.size(); ++i)
     out << (i ? ", " : "") << jstr(info.inputs[i]);
-  out << "],\n  \"loss\": " << jstr(info.loss) << ",\n  \"data\": {\"rows_read\": "
-      << data.rows_read << ", \"rows_skipped\": " << data.rows_skipped
-      << ", \"points\": " << data.points.size() << ", \"points_averaged\": "
-      << data.points_averaged << "},\n  \"plateaus\": [";
+  out << "],\n  \"loss\": " << jstr(info.loss)
+      << ",\n  \"data\": {\"rows_read\": " << data.rows_read
+      << ", \"rows_skipped\": " << data.rows_skipped << ", \"points\": " << data.points.size()
+      << ", \"points_averaged\": " << data.points_averaged << "},\n  \"plateaus\": [";
   for (std::size_t i = 0; i < rep.plateaus.size(); ++i) {
     const auto& p = rep.plateaus[i];
-    out << (i ? ",\n" : "\n") << "    {\"Ad\": " << jnum(p.ad) << ", \"phi_max\": " << jnum(p.phi_max)
-        << ", \"phi_max_err\": " << jnum(p.phi_max_err) << ", \"Z_max\": " << jnum(p.z_max)
-        << ", \"Z_max_err\": " << jnum(p.z_max_err) << ", \"phi_min\": " << jnum(p.phi_min)
-        << ", \"phi_min_err\": " << jnum(p.phi_min_err) << ", \"Z_min\": " << jnum(p.z_min)
-        << ", \"Z_min_err\": " << jnum(p.z_min_err) << ", \"n_low\": " << p.n_low
-        << ", \"n_high\": " << p.n_high << ", \"low_fallback\": " << jbool(p.low_fallback)
+    out << (i ? ",\n" : "\n") << "    {\"Ad\": " << jnum(p.ad)
+        << ", \"phi_max\": " << jnum(p.phi_max) << ", \"phi_max_err\": " << jnum(p.phi_max_err)
+        << ", \"Z_max\": " << jnum(p.z_max) << ", \"Z_max_err\": " << jnum(p.z_max_err)
+        << ", \"phi_min\": " << jnum(p.phi_min) << ", \"phi_min_err\": " << jnum(p.phi_min_err)
+        << ", \"Z_min\": " << jnum(p.z_min) << ", \"Z_min_err\": " << jnum(p.z_min_err)
+        << ", \"n_low\": " << p.n_low << ", \"n_high\": " << p.n_high
+        << ", \"low_fallback\": " << jbool(p.low_fallback)
         << ", \"high_fallback\": " << jbool(p.high_fallback) << "}";
   }
   out << "],\n  \"Z_max_mean\": " << jnum(rep.z_max_mean)
       << ", \"Z_max_spread\": " << jnum(rep.z_max_spread) << ",\n  \"swm_check\": ";
   if (rep.swm_ad >= 0)
-    out << "{\"Ad\": " << jnum(rep.swm_ad) << ", \"C_minus_2sqrt3_in_sigmas\": "
-        << jnum(rep.swm_c_sigmas) << ", \"gamma_minus_1_in_sigmas\": "
-        << jnum(rep.swm_gamma_sigmas) << "}";
+    out << "{\"Ad\": " << jnum(rep.swm_ad)
+        << ", \"C_minus_2sqrt3_in_sigmas\": " << jnum(rep.swm_c_sigmas)
+        << ", \"gamma_minus_1_in_sigmas\": " << jnum(rep.swm_gamma_sigmas) << "}";
   else
     out << "null";
   out << ",\n  \"fits\": [";
@@ -158,20 +168,20 @@ void write_params_csv(const std::string& path, const RunInfo& info, const FitRep
                       p.bootstrap_error > 0 ? format_number(p.bootstrap_error) : "",
                       p.has_error ? "1" : "0", p.fixed ? "1" : "0", p.at_bound ? "1" : "0",
                       std::to_string(r->n_points), std::to_string(r->n_free),
-                      r->dof() > 0 ? format_number(r->chi2_reduced) : "",
-                      r->weighted ? "1" : "0", r->converged ? "1" : "0",
-                      r->usable ? "1" : "0"});
+                      r->dof() > 0 ? format_number(r->chi2_reduced) : "", r->weighted ? "1" : "0",
+                      r->converged ? "1" : "0", r->usable ? "1" : "0"});
     };
     for (const auto& p : r->params) add(p, false);
     for (const auto& p : r->derived) add(p, true);
   }
   auto h = header(info);
-  h.push_back("one row per fitted parameter; std_error from the Ceres covariance (empty: not "
-              "available); all quantities dimensionless");
+  h.push_back(
+      "one row per fitted parameter; std_error from the Ceres covariance (empty: not "
+      "available); all quantities dimensionless");
   io::write_csv(path,
                 {"fit", "group", "Ad", "parameter", "value", "std_error", "bootstrap_error",
-                 "has_error", "fixed", "at_bound", "n_points", "n_free", "chi2_reduced",
-                 "weighted", "converged", "usable"},
+                 "has_error", "fixed", "at_bound", "n_points", "n_free", "chi2_reduced", "weighted",
+                 "converged", "usable"},
                 rows, h, overwrite);
 }
 
@@ -180,12 +190,12 @@ void write_residuals_csv(const std::string& path, const RunInfo& info, const Fit
   std::vector<std::vector<std::string>> rows;
   for (const auto* r : rep.all())
     for (const auto& q : r->residuals)
-      rows.push_back({r->fit, r->group, format_number(q.x), format_number(q.x2),
-                      format_number(q.y), format_number(q.sigma), format_number(q.model),
-                      format_number(q.weighted())});
+      rows.push_back({r->fit, r->group, format_number(q.x), format_number(q.x2), format_number(q.y),
+                      format_number(q.sigma), format_number(q.model), format_number(q.weighted())});
   auto h = header(info);
-  h.push_back("x: Ad (limit), Z (eos), mu_f (k, g), omega_s Z^gamma (collapse); x2: Ad of g "
-              "and eos points, Z of collapse points; residual = (y - model)/sigma");
+  h.push_back(
+      "x: Ad (limit), Z (eos), mu_f (k, g), omega_s Z^gamma (collapse); x2: Ad of g "
+      "and eos points, Z of collapse points; residual = (y - model)/sigma");
   io::write_csv(path, {"fit", "group", "x", "x2", "y", "sigma", "model", "residual"}, rows, h,
                 overwrite);
 }
@@ -228,8 +238,8 @@ std::string summary(const Dataset& data, const FitReport& rep) {
   }
   for (const auto* r : rep.all()) {
     s << r->fit << (r->group.empty() ? "" : " [" + r->group + "]") << ": "
-      << (r->usable ? "ok" : (r->converged ? "converged, no errors" : "NOT USABLE")) << ", n="
-      << r->n_points;
+      << (r->usable ? "ok" : (r->converged ? "converged, no errors" : "NOT USABLE"))
+      << ", n=" << r->n_points;
     if (r->dof() > 0) {
       std::snprintf(line, sizeof line, ", chi2_red=%.4g", r->chi2_reduced);
       s << line;

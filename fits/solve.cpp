@@ -23,17 +23,19 @@ Loss parse_loss(const std::string& name, const std::string& where) {
 
 std::string loss_name(Loss loss) {
   switch (loss) {
-    case Loss::kNone: return "none";
-    case Loss::kHuber: return "huber";
-    case Loss::kCauchy: return "cauchy";
-    case Loss::kSoftL1: return "soft_l1";
+    case Loss::kNone:
+      return "none";
+    case Loss::kHuber:
+      return "huber";
+    case Loss::kCauchy:
+      return "cauchy";
+    case Loss::kSoftL1:
+      return "soft_l1";
   }
   return "none";
 }
 
-const Parameter& FitResult::param(const std::string& name) const {
-  return params.at(index(name));
-}
+const Parameter& FitResult::param(const std::string& name) const { return params.at(index(name)); }
 
 std::size_t FitResult::index(const std::string& name) const {
   for (std::size_t i = 0; i < params.size(); ++i)
@@ -109,8 +111,7 @@ void check_finite(const FitResult& r) {
     throw NumericalError("fit '" + r.fit + "' " + r.group + ": non-finite " + what);
   };
   for (const auto& p : r.params)
-    if (!std::isfinite(p.value) || !std::isfinite(p.std_error) ||
-        !std::isfinite(p.bootstrap_error))
+    if (!std::isfinite(p.value) || !std::isfinite(p.std_error) || !std::isfinite(p.bootstrap_error))
       bad("parameter " + p.name);
   if (!std::isfinite(r.chi2) || !std::isfinite(r.chi2_reduced)) bad("chi-square");
   if (!r.covariance.allFinite()) bad("covariance");
@@ -140,10 +141,14 @@ std::unique_ptr<ceres::LossFunction> make_loss(const FitOptions& o) {
     throw InputError("--loss-scale: expected a positive number, found " +
                      std::to_string(o.loss_scale));
   switch (o.loss) {
-    case Loss::kNone: return nullptr;
-    case Loss::kHuber: return std::make_unique<ceres::HuberLoss>(o.loss_scale);
-    case Loss::kCauchy: return std::make_unique<ceres::CauchyLoss>(o.loss_scale);
-    case Loss::kSoftL1: return std::make_unique<ceres::SoftLOneLoss>(o.loss_scale);
+    case Loss::kNone:
+      return nullptr;
+    case Loss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(o.loss_scale);
+    case Loss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(o.loss_scale);
+    case Loss::kSoftL1:
+      return std::make_unique<ceres::SoftLOneLoss>(o.loss_scale);
   }
   return nullptr;
 }

@@ -20,7 +20,7 @@ struct SolveOutcome {
   bool covariance_ok = false;
   Eigen::MatrixXd covariance;  // unscaled (J^T J)^-1 of the weighted residuals
   int iterations = 0;
-  double final_cost = 0;       // Ceres cost (with the robust loss)
+  double final_cost = 0;  // Ceres cost (with the robust loss)
   std::string termination;
 };
 

@@ -49,8 +49,8 @@ std::vector<DataPoint> synthetic_rows(const SyntheticTruth& t, const std::vector
 
 std::vector<Distribution> synthetic_distributions(const SyntheticTruth& t, double ad,
                                                   const std::vector<double>& mus, double q,
-                                                  double gamma, double y0, double beta,
-                                                  int n_grid, double omega_max, double noise,
+                                                  double gamma, double y0, double beta, int n_grid,
+                                                  double omega_max, double noise,
                                                   std::uint64_t seed) {
   Rng rng(seed);
   std::vector<Distribution> out;

@@ -41,8 +41,8 @@ std::vector<DataPoint> synthetic_rows(const SyntheticTruth& t, const std::vector
 /// (P_err = noise).
 std::vector<Distribution> synthetic_distributions(const SyntheticTruth& t, double ad,
                                                   const std::vector<double>& mus, double q,
-                                                  double gamma, double y0, double beta,
-                                                  int n_grid, double omega_max, double noise,
+                                                  double gamma, double y0, double beta, int n_grid,
+                                                  double omega_max, double noise,
                                                   std::uint64_t seed);
 
 /// Writes rows as a results CSV (columns Ad, mu_f, phi, phi_err, Z, Z_err, omega) with

@@ -47,16 +47,16 @@ T saturation_factor(const T& x, const T& a, const T& b) {
 
 /// g(mu_f, Ad) of the seed (text below Eq. ZmiuAd), in [0, c1].
 template <class T>
-T adhesion_function(const T& mu, const T& ad, const T& c1, const T& a1, const T& b1,
-                    const T& a2, const T& b2) {
+T adhesion_function(const T& mu, const T& ad, const T& c1, const T& a1, const T& b1, const T& a2,
+                    const T& b2) {
   return c1 * saturation_factor(ad, a1, b1) * saturation_factor(mu, a2, b2);
 }
 
 /// Z = 6 (1 + f_1) / (1 + 2 f_2 + 3 g) (seed Eq. ZmiuAd): 6 at mu = 0, 4/(1 + g(inf, Ad))
 /// as mu -> infinity, 2 when also Ad -> infinity with c1 = 1.
 template <class T>
-T coordination_kernel(const T& mu, const T& ad, const T& k1, const T& k2, const T& c1,
-                      const T& a1, const T& b1, const T& a2, const T& b2) {
+T coordination_kernel(const T& mu, const T& ad, const T& k1, const T& k2, const T& c1, const T& a1,
+                      const T& b1, const T& a2, const T& b2) {
   const T f1 = friction_function(mu, k1);
   const T f2 = friction_function(mu, k2);
   const T g = adhesion_function(mu, ad, c1, a1, b1, a2, b2);

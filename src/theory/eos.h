@@ -43,9 +43,9 @@ double limit_law(double ad, double chi0, double chi1, double lambda);
 
 /// A limit state of the phase diagram phi-Z.
 struct LimitState {
-  std::string name;         // "RCP", "RLP", "ACP", "ALP"
-  double phi = 0;           // volume fraction
-  double z = 0;             // mean coordination number
+  std::string name;        // "RCP", "RLP", "ACP", "ALP"
+  double phi = 0;          // volume fraction
+  double z = 0;            // mean coordination number
   std::string definition;  // where the value comes from
 };
 

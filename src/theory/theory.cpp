@@ -17,10 +17,9 @@ bool nonneg(double v) { return std::isfinite(v) && v >= 0; }
 
 double coordination_number(double mu_f, double ad, const FrictionParams& f,
                            const AdhesionParams& g) {
-  require(nonneg(mu_f), "counting formula: mu_f must be finite and >= 0, found " +
-                            std::to_string(mu_f));
-  require(nonneg(ad), "counting formula: Ad must be finite and >= 0, found " +
-                          std::to_string(ad));
+  require(nonneg(mu_f),
+          "counting formula: mu_f must be finite and >= 0, found " + std::to_string(mu_f));
+  require(nonneg(ad), "counting formula: Ad must be finite and >= 0, found " + std::to_string(ad));
   require(nonneg(f.k1) && nonneg(f.k2), "counting formula: k1, k2 must be >= 0");
   require(nonneg(g.c1) && nonneg(g.a1) && nonneg(g.b1) && nonneg(g.a2) && nonneg(g.b2),
           "counting formula: c1, a1, b1, a2, b2 must be >= 0");

@@ -2,14 +2,14 @@
 // < 1 s at 1e3 rows on one core), and single fits against a peer solver measured in the
 // same run: Eigen's unsupported Levenberg-Marquardt (MINPACK port) on the NIST Misra1a
 // problem and on a 1e3-point EOS fit. Prints tables; run: build/tests/bench/bench_fits
-#include <unsupported/Eigen/NonLinearOptimization>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <unistd.h>
+#include <unsupported/Eigen/NonLinearOptimization>
 #include <vector>
 
 #include "fits/driver.h"
@@ -88,16 +88,17 @@ Eigen::VectorXd eigen_lm(const std::vector<double>& x, const std::vector<double>
 }  // namespace
 
 int main() {
-  std::printf("# bench_fits: machine %s, 1 thread, build type %s\n",
-              [] {
-                static char h[128] = "?";
-                gethostname(h, sizeof h);
-                return h;
-              }(),
+  std::printf(
+      "# bench_fits: machine %s, 1 thread, build type %s\n",
+      [] {
+        static char h[128] = "?";
+        gethostname(h, sizeof h);
+        return h;
+      }(),
 #ifdef NDEBUG
-              "Release"
+      "Release"
 #else
-              "Debug"
+      "Debug"
 #endif
   );
   // ---- whole fit set ------------------------------------------------------------------
@@ -105,8 +106,9 @@ int main() {
   const std::vector<double> ads{0.0, 0.05, 0.2, 0.5, 0.96, 2.0, 5.0, 8.0, 20.0, 48.0};
   auto curves = synthetic_distributions(truth, 8.0, {1e-4, 1e-2, 0.1, 1.0, 10.0}, 0.9, 1.3, 5.0,
                                         0.8, 30, 3.0, 0.005, 7);
-  std::printf("\n## whole fit set: limits (3 laws) + EOS per Ad (10) + k + g + collapse "
-              "(5 curves x 30 points)\n");
+  std::printf(
+      "\n## whole fit set: limits (3 laws) + EOS per Ad (10) + k + g + collapse "
+      "(5 curves x 30 points)\n");
   std::printf("%8s %8s %12s %12s %12s %s\n", "rows", "points", "fits_ms", "g_joint_ms",
               "per_row_us", "target");
   for (int rows : {100, 1000, 10000}) {
@@ -128,25 +130,34 @@ int main() {
   }
 
   // ---- single fits against the peer -----------------------------------------------------
-  std::printf("\n## single fits: pack_fits (Ceres, incl. covariance) vs Eigen LM (no covariance)\n");
+  std::printf(
+      "\n## single fits: pack_fits (Ceres, incl. covariance) vs Eigen LM (no covariance)\n");
   std::printf("%-22s %12s %12s %8s %16s %16s\n", "problem", "ceres_us", "eigen_lm_us", "ratio",
               "ceres_p1", "eigen_p1");
   {
-    const std::vector<double> x{77.6, 114.9, 141.1, 190.8, 239.9, 289.0, 332.8,
+    const std::vector<double> x{77.6,  114.9, 141.1, 190.8, 239.9, 289.0, 332.8,
                                 378.4, 434.8, 477.3, 536.8, 593.1, 689.1, 760.0};
     const std::vector<double> y{10.07, 14.73, 17.94, 23.93, 29.61, 35.18, 40.02,
                                 44.82, 50.76, 55.05, 61.01, 66.40, 75.47, 81.78};
     XYPoints p{x, y, {}};
     FitResult r;
     Eigen::VectorXd e;
-    const double tc = 1000 * median_ms(7, [&] {
-      for (int k = 0; k < 100; ++k) r = fit_saturation_law(p, 500, 1e-4, {});
-    }) / 100;
-    const double te = 1000 * median_ms(7, [&] {
-      for (int k = 0; k < 100; ++k) e = eigen_lm(x, y, false, Eigen::Vector2d(500, 1e-4));
-    }) / 100;
-    std::printf("%-22s %12.1f %12.1f %8.2f %16.10g %16.10g\n", "Misra1a (start 1)", tc, te,
-                tc / te, r.value("b1"), e(0));
+    const double tc = 1000 *
+                      median_ms(7,
+                                [&] {
+                                  for (int k = 0; k < 100; ++k)
+                                    r = fit_saturation_law(p, 500, 1e-4, {});
+                                }) /
+                      100;
+    const double te = 1000 *
+                      median_ms(7,
+                                [&] {
+                                  for (int k = 0; k < 100; ++k)
+                                    e = eigen_lm(x, y, false, Eigen::Vector2d(500, 1e-4));
+                                }) /
+                      100;
+    std::printf("%-22s %12.1f %12.1f %8.2f %16.10g %16.10g\n", "Misra1a (start 1)", tc, te, tc / te,
+                r.value("b1"), e(0));
   }
   {
     Dataset d = aggregate(synthetic_rows(truth, {8.0}, log_grid(1e-5, 10, 1000), 0.003, 0.0, 3));
@@ -163,9 +174,10 @@ int main() {
     Dataset du = d;
     for (auto& q : du.points) q.omega_err = q.phi_err = q.z_err = 0;
     const double tc = 1000 * median_ms(7, [&] { r = fit_eos(du, g, unweighted); });
-    const double te = 1000 * median_ms(7, [&] { e = eigen_lm(x, y, true, Eigen::Vector2d(3.46, 1.0)); });
-    std::printf("%-22s %12.1f %12.1f %8.2f %16.10g %16.10g\n", "EOS, 1000 points", tc, te,
-                tc / te, r.value("C"), e(0));
+    const double te =
+        1000 * median_ms(7, [&] { e = eigen_lm(x, y, true, Eigen::Vector2d(3.46, 1.0)); });
+    std::printf("%-22s %12.1f %12.1f %8.2f %16.10g %16.10g\n", "EOS, 1000 points", tc, te, tc / te,
+                r.value("C"), e(0));
   }
   return 0;
 }

@@ -65,7 +65,8 @@ TEST(Coverage, EosWithPhiNoise) {
   const std::map<std::string, double> truth{{"C", t.c(ad)}, {"gamma", t.gamma(ad)}};
   Tally tally;
   for (int trial = 0; trial < kTrials; ++trial) {
-    Dataset d = aggregate(synthetic_rows(t, {ad}, log_grid(1e-5, 10.0, 12), 0.003, 0.0, 2000 + trial));
+    Dataset d =
+        aggregate(synthetic_rows(t, {ad}, log_grid(1e-5, 10.0, 12), 0.003, 0.0, 2000 + trial));
     tally.add(fit_eos(d, group_by_ad(d).front(), {}), truth);
   }
   tally.check(truth);
@@ -78,7 +79,8 @@ TEST(Coverage, EosWithPhiAndZNoise) {
   const std::map<std::string, double> truth{{"C", t.c(ad)}, {"gamma", t.gamma(ad)}};
   Tally tally;
   for (int trial = 0; trial < kTrials; ++trial) {
-    Dataset d = aggregate(synthetic_rows(t, {ad}, log_grid(1e-5, 10.0, 12), 0.002, 0.03, 2500 + trial));
+    Dataset d =
+        aggregate(synthetic_rows(t, {ad}, log_grid(1e-5, 10.0, 12), 0.002, 0.03, 2500 + trial));
     tally.add(fit_eos(d, group_by_ad(d).front(), {}), truth);
   }
   tally.check(truth);
@@ -89,7 +91,8 @@ TEST(Coverage, FrictionK) {
   const std::map<std::string, double> truth{{"k1", 10.0}};
   Tally tally;
   for (int trial = 0; trial < kTrials; ++trial) {
-    Dataset d = aggregate(synthetic_rows(t, {0.0}, log_grid(1e-5, 10.0, 15), 0.0, 0.03, 3000 + trial));
+    Dataset d =
+        aggregate(synthetic_rows(t, {0.0}, log_grid(1e-5, 10.0, 15), 0.0, 0.03, 3000 + trial));
     tally.add(fit_friction(d, group_by_ad(d).front(), false, {}), truth);
   }
   tally.check(truth);
@@ -97,13 +100,16 @@ TEST(Coverage, FrictionK) {
 
 TEST(Coverage, AdhesionG) {
   SyntheticTruth t;
-  const std::map<std::string, double> truth{{"c1", t.adhesion.c1}, {"a1", t.adhesion.a1},
-                                            {"b1", t.adhesion.b1}, {"a2", t.adhesion.a2},
+  const std::map<std::string, double> truth{{"c1", t.adhesion.c1},
+                                            {"a1", t.adhesion.a1},
+                                            {"b1", t.adhesion.b1},
+                                            {"a2", t.adhesion.a2},
                                             {"b2", t.adhesion.b2}};
   Tally tally;
   for (int trial = 0; trial < kTrials; ++trial) {
-    Dataset d = aggregate(synthetic_rows(t, {0.0, 0.05, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 48.0, 100.0},
-                                         log_grid(1e-5, 10.0, 15), 0.0, 0.01, 4000 + trial));
+    Dataset d =
+        aggregate(synthetic_rows(t, {0.0, 0.05, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 48.0, 100.0},
+                                 log_grid(1e-5, 10.0, 15), 0.0, 0.01, 4000 + trial));
     tally.add(fit_adhesion(d, 10.0, 10.0, false, false, {}), truth);
   }
   tally.check(truth);

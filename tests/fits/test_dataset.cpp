@@ -29,7 +29,8 @@ std::string error_of(const std::string& path, bool skip = false) {
 }  // namespace
 
 TEST(ReadResults, PlainCsvWithExtraColumns) {
-  auto p = write("plain.csv", "# comment\nAd,mu_f,phi,Z,extra\n0.5,0.1,0.5,4.5,x\n0.5,1,0.45,4,y\n");
+  auto p =
+      write("plain.csv", "# comment\nAd,mu_f,phi,Z,extra\n0.5,0.1,0.5,4.5,x\n0.5,1,0.45,4,y\n");
   Dataset d = read_results({p}, false);
   ASSERT_EQ(d.points.size(), 2u);
   EXPECT_DOUBLE_EQ(d.points[0].phi, 0.5);
@@ -127,7 +128,8 @@ TEST(Aggregate, RepeatsAveragedWithSpreadAsError) {
 }
 
 TEST(Aggregate, GivenErrorsCombineWhenLargerThanSpread) {
-  auto p = write("err.csv", "Ad,mu_f,phi,phi_err,Z,Z_err\n1,0.1,0.5,0.1,4,0.3\n1,0.1,0.5,0.1,4,0.4\n");
+  auto p =
+      write("err.csv", "Ad,mu_f,phi,phi_err,Z,Z_err\n1,0.1,0.5,0.1,4,0.3\n1,0.1,0.5,0.1,4,0.4\n");
   Dataset d = read_results({p}, false);
   ASSERT_EQ(d.points.size(), 1u);
   EXPECT_NEAR(d.points[0].phi_err, std::sqrt(0.02) / 2, 1e-15);

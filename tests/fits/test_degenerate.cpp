@@ -56,8 +56,8 @@ TEST(Degenerate, OneAdOnly) {
 }
 
 TEST(Degenerate, OnePointPerGroup) {
-  Dataset d = aggregate({pt(0, 0.1, 0.6, 5), pt(1, 0.1, 0.5, 4), pt(8, 0.1, 0.3, 3),
-                         pt(48, 0.1, 0.2, 2.5)});
+  Dataset d = aggregate(
+      {pt(0, 0.1, 0.6, 5), pt(1, 0.1, 0.5, 4), pt(8, 0.1, 0.3, 3), pt(48, 0.1, 0.2, 2.5)});
   FitReport rep = run_checked(d);
   for (const auto& e : rep.eos) {
     EXPECT_FALSE(e.usable);
@@ -109,8 +109,8 @@ TEST(Degenerate, ExtremeAdAndMu) {
 
 TEST(Degenerate, PredictionsAtExtremeMuAndAdStayBounded) {
   SyntheticTruth t;
-  Dataset d = aggregate(synthetic_rows(t, {0.0, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 10), 0.003,
-                                       0.03, 11));
+  Dataset d =
+      aggregate(synthetic_rows(t, {0.0, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 10), 0.003, 0.03, 11));
   FitReport rep = run_checked(d);
   FittedModel m(rep);
   for (double mu : {0.0, 1e-12, 1e3, 1e12})

@@ -32,8 +32,8 @@ std::string tmp(const std::string& name) {
 }
 Dataset sample(std::uint64_t seed) {
   SyntheticTruth t;
-  return aggregate(synthetic_rows(t, {0.05, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 10), 0.003,
-                                  0.05, seed));
+  return aggregate(
+      synthetic_rows(t, {0.05, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 10), 0.003, 0.05, seed));
 }
 }  // namespace
 
@@ -86,8 +86,8 @@ TEST(Predict, PropagatedErrorsCoverTheTruth) {
   SyntheticTruth t;
   int inside_z = 0, inside_phi = 0, n = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    Dataset d = aggregate(synthetic_rows(t, {0.0, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 12),
-                                         0.003, 0.03, 600 + trial));
+    Dataset d = aggregate(synthetic_rows(t, {0.0, 0.96, 8.0, 48.0}, log_grid(1e-5, 10, 12), 0.003,
+                                         0.03, 600 + trial));
     FitReport rep = run_fits(d, {}, DriverOptions{});
     FittedModel m(rep);
     for (double mu : {1e-3, 0.05, 1.0})
@@ -110,8 +110,8 @@ TEST(Plot, ScriptsAndDataWrittenAndRendered) {
   FittedModel m(rep);
   const std::string dir = tmp("plots");
   auto files = write_plots(dir, d, rep, &m, false, false);
-  for (const char* f : {"data.dat", "model.dat", "limits.dat", "eos.dat", "swm.dat",
-                        "states.dat", "fig1a_phi_mu.gp", "fig1b_z_mu.gp", "fig1c_phi_limits.gp",
+  for (const char* f : {"data.dat", "model.dat", "limits.dat", "eos.dat", "swm.dat", "states.dat",
+                        "fig1a_phi_mu.gp", "fig1b_z_mu.gp", "fig1c_phi_limits.gp",
                         "fig1d_z_limits.gp", "fig2a_phase.gp", "fig2b_omega_z.gp"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
   EXPECT_NE(slurp(dir + "/states.dat").find("ALP 2 0.125"), std::string::npos);

@@ -14,7 +14,7 @@ using namespace pack::fits;
 
 namespace {
 constexpr double kRel = 1e-6;
-#define EXPECT_REL(v, t) EXPECT_NEAR((v), (t), kRel * std::abs(t)) << #v
+#define EXPECT_REL(v, t) EXPECT_NEAR((v), (t), kRel* std::abs(t)) << #v
 
 Dataset noise_free(const SyntheticTruth& t, const std::vector<double>& ads) {
   return aggregate(synthetic_rows(t, ads, log_grid(1e-5, 10.0, 15), 0.0, 0.0, 1));
@@ -95,8 +95,8 @@ TEST(Recovery, CollapseStretchedAndSongWangMakse) {
   EXPECT_REL(r.value("y0"), 5.0);
   EXPECT_REL(r.value("beta"), 0.8);
   // Non-adhesive reference: P_> = exp(-omega_s Z / (2 sqrt 3)) -> C = 2 sqrt 3 exactly.
-  auto s = synthetic_distributions(t, 0.0, mus, 1.0, 1.0, theory::kSwmConstant, 1.0, 60, 2.0,
-                                   0.0, 1);
+  auto s =
+      synthetic_distributions(t, 0.0, mus, 1.0, 1.0, theory::kSwmConstant, 1.0, 60, 2.0, 0.0, 1);
   FitResult r0 = fit_collapse(s, {});
   ASSERT_TRUE(r0.converged) << r0.termination;
   EXPECT_REL(r0.value("gamma"), 1.0);

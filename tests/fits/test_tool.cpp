@@ -1,6 +1,5 @@
 // fit-eos as a user runs it: documented exit codes, outputs, messages.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -49,12 +48,13 @@ std::string tmp(const std::string& name) {
 TEST(FitEosTool, HelpListsEveryOptionAndVersionNamesCeres) {
   ToolRun h = run("--help");
   EXPECT_EQ(h.code, 0);
-  for (const char* opt : {"--fits", "--skip-bad", "--plateau-low", "--plateau-high", "--separate-k",
-                          "--joint-k", "--loss", "--loss-scale", "--bootstrap", "--seed",
-                          "--distributions", "--json", "--csv", "--residuals", "--predict",
-                          "--grid-mu", "--grid-ad", "--predictions", "--plot", "--no-render",
-                          "--force", "--quiet", "--verbose", "--threads", "--version",
-                          "Exit codes"})
+  for (const char* opt :
+       {"--fits",          "--skip-bad", "--plateau-low", "--plateau-high", "--separate-k",
+        "--joint-k",       "--loss",     "--loss-scale",  "--bootstrap",    "--seed",
+        "--distributions", "--json",     "--csv",         "--residuals",    "--predict",
+        "--grid-mu",       "--grid-ad",  "--predictions", "--plot",         "--no-render",
+        "--force",         "--quiet",    "--verbose",     "--threads",      "--version",
+        "Exit codes"})
     EXPECT_NE(h.out.find(opt), std::string::npos) << opt;
   ToolRun v = run("--version");
   EXPECT_EQ(v.code, 0);
@@ -62,9 +62,9 @@ TEST(FitEosTool, HelpListsEveryOptionAndVersionNamesCeres) {
 }
 
 TEST(FitEosTool, ExitCodes) {
-  EXPECT_EQ(run("").code, 2);                       // no input
-  EXPECT_EQ(run("--bogus x.csv").code, 2);          // unknown option
-  EXPECT_EQ(run("/nonexistent/r.csv").code, 4);     // missing input
+  EXPECT_EQ(run("").code, 2);                    // no input
+  EXPECT_EQ(run("--bogus x.csv").code, 2);       // unknown option
+  EXPECT_EQ(run("/nonexistent/r.csv").code, 4);  // missing input
   const std::string bad = tmp("bad.csv");
   std::ofstream(bad) << "Ad,mu_f,phi,Z\n1,0.1,0.5,4\n1,1,1.5,3\n";
   ToolRun b = run(bad);
@@ -81,11 +81,13 @@ TEST(FitEosTool, ExitCodes) {
 }
 
 TEST(FitEosTool, SampleDataMainJob) {
-  const std::string j = tmp("r.json"), c = tmp("p.csv"), r = tmp("res.csv"),
-                    p = tmp("pred.csv"), plots = tmp("plots");
+  const std::string j = tmp("r.json"), c = tmp("p.csv"), r = tmp("res.csv"), p = tmp("pred.csv"),
+                    plots = tmp("plots");
   ToolRun x = run(kSample + " --distributions " + kPgt + " --json " + j + " --csv " + c +
-              " --residuals " + r + " --grid-mu 1e-5:10:7 --grid-ad 0.05,0.96,8,48"
-              " --predictions " + p + " --plot " + plots + " --no-render");
+                  " --residuals " + r +
+                  " --grid-mu 1e-5:10:7 --grid-ad 0.05,0.96,8,48"
+                  " --predictions " +
+                  p + " --plot " + plots + " --no-render");
   ASSERT_EQ(x.code, 0) << x.err;
   EXPECT_NE(x.out.find("collapse [Ad=8]: ok"), std::string::npos) << x.out;
   EXPECT_NE(x.out.find("g: ok"), std::string::npos) << x.out;

@@ -75,7 +75,8 @@ TEST(Eos, SongWangMakseLimitsRcpRlp) {
 TEST(Eos, GeneralFormAndInverse) {
   EXPECT_NEAR(omega_from_z(4.0, 8.0, 1.5), 1.0, 1e-15);
   EXPECT_NEAR(phi_from_z(4.0, 8.0, 1.5), 0.5, 1e-15);
-  for (double phi : {0.125, 0.3, 0.55, 0.74}) EXPECT_NEAR(phi_from_omega(omega_from_phi(phi)), phi, 1e-15);
+  for (double phi : {0.125, 0.3, 0.55, 0.74})
+    EXPECT_NEAR(phi_from_omega(omega_from_phi(phi)), phi, 1e-15);
   EXPECT_THROW(omega_from_z(0.0, 1.0, 1.0), ModelError);
   EXPECT_THROW(omega_from_phi(0.0), ModelError);
   EXPECT_THROW(phi_from_omega(-1.0), ModelError);

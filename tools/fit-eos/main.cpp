@@ -139,14 +139,15 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (vm.count("help")) {
-    std::cout << opts << "\nExit codes: 0 ok, 2 usage, 3 bad data (or rows skipped), 4 "
-                         "missing input, 5 cannot write, 6 numerical, 70 internal.\n";
+    std::cout << opts
+              << "\nExit codes: 0 ok, 2 usage, 3 bad data (or rows skipped), 4 "
+                 "missing input, 5 cannot write, 6 numerical, 70 internal.\n";
     return kExitOk;
   }
   if (vm.count("version")) {
     std::printf("fit-eos %s (Ceres %s, Eigen %d.%d.%d, Boost %d.%d)\n", PACK_VERSION,
-                CERES_VERSION_STRING, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
-                EIGEN_MINOR_VERSION, BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000);
+                CERES_VERSION_STRING, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION,
+                BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000);
     return kExitOk;
   }
   const bool quiet = vm.count("quiet") > 0, verbose = vm.count("verbose") > 0,
@@ -165,13 +166,15 @@ int main(int argc, char** argv) {
                           fits::format_number(c.p_gt[i]), fits::format_number(c.p_err[i])});
       io::write_csv(synthetic_pgt, {"Ad", "mu_f", "Z", "omega_s", "P_gt", "P_err"}, rows,
                     {"SYNTHETIC P_>(omega_s) curves (not a simulation): fit-eos "
-                     "--write-synthetic-pgt, seed " + std::to_string(seed),
+                     "--write-synthetic-pgt, seed " +
+                         std::to_string(seed),
                      "truth P_> = q exp(-(omega_s Z^gamma / y0)^beta), q = 0.9, gamma = 1.3, "
                      "y0 = 5, beta = 0.8; Z from the counting formula of the synthetic truth; "
                      "noise sd 0.005",
                      "command: " + command_line(argc, argv)},
                     force);
-      if (!quiet) std::cerr << "fit-eos: wrote " << rows.size() << " rows to " << synthetic_pgt << "\n";
+      if (!quiet)
+        std::cerr << "fit-eos: wrote " << rows.size() << " rows to " << synthetic_pgt << "\n";
       return kExitOk;
     }
     if (!synthetic.empty()) {
@@ -235,8 +238,8 @@ int main(int argc, char** argv) {
 
     fits::Dataset data = fits::read_results(inputs, vm.count("skip-bad") > 0);
     if (!quiet && data.rows_skipped)
-      std::cerr << "fit-eos: skipped " << data.rows_skipped << " bad row(s) of "
-                << data.rows_read << "\n";
+      std::cerr << "fit-eos: skipped " << data.rows_skipped << " bad row(s) of " << data.rows_read
+                << "\n";
     if (verbose)
       for (const auto& m : data.messages) std::cerr << "fit-eos: " << m << "\n";
     std::vector<fits::Distribution> dists;
@@ -304,7 +307,8 @@ int main(int argc, char** argv) {
     if (!plot_dir.empty()) {
       auto files = fits::write_plots(plot_dir, data, rep, model ? &*model : nullptr, force,
                                      vm.count("no-render") == 0);
-      if (!quiet) std::cerr << "fit-eos: wrote " << files.size() << " plot files to " << plot_dir << "\n";
+      if (!quiet)
+        std::cerr << "fit-eos: wrote " << files.size() << " plot files to " << plot_dir << "\n";
     }
     const int warnings = rep.warning_count();
     if (!quiet && warnings)

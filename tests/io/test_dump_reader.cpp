@@ -338,6 +338,10 @@ TEST(DumpReaderErrors, NanAndInfAreRefusedWithTheirLine) {
   EXPECT_CONTAINS(m, "bad.dump:10: column 'vy' is not finite ('-inf')");
   m = read_error(frame(0, kCols, {"1 1 1 1 abc 0.5"}));
   EXPECT_CONTAINS(m, "bad.dump:10: column 'z': expected a number, found 'abc'");
+  m = read_error(frame(0, kCols, {"1 1.5 1 1 1 0.5"}));
+  EXPECT_CONTAINS(m, "bad.dump:10: column 'type': expected an integer, found '1.5'");
+  m = read_error(frame(0, kCols, {"1 9999999999 1 1 1 0.5"}));
+  EXPECT_CONTAINS(m, "bad.dump:10: column 'type': expected an integer type within the int range, found '9999999999'");
 }
 
 TEST(DumpReaderErrors, ZeroOrNegativeRadius) {

@@ -536,7 +536,10 @@ Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
     throw InputError(where + ": more than 2^32 particles are not supported");
   s.box.validate(where);
   auto pid = [&](std::size_t i) {
-    return i < s.id.size() ? std::to_string(s.id[i]) : "#" + std::to_string(i);
+    // (append rather than "#" + ...: GCC 12 warns falsely on the latter, -Wrestrict)
+    std::string text = i < s.id.size() ? std::string() : std::string("#");
+    text += std::to_string(i < s.id.size() ? s.id[i] : std::int64_t(i));
+    return text;
   };
 
   Prepared P;

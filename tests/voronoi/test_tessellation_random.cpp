@@ -134,7 +134,9 @@ TEST(TessellationRandom, PolygonsAreConsistentWithFaces) {
       ASSERT_NEAR(A.dot(F.normal), F.area, 1e-9 * (1 + F.area));
       vol += F.distance * F.area / 3;
     }
-    if (!(t.status[i] & kCellEmpty)) ASSERT_NEAR(vol, t.volume[i], 1e-9 * (1 + t.volume[i]));
+    if (!(t.status[i] & kCellEmpty)) {
+      ASSERT_NEAR(vol, t.volume[i], 1e-9 * (1 + t.volume[i]));
+    }
   }
 }
 
@@ -240,6 +242,32 @@ TEST(TessellationOpen, MarkModeFlagsExactlyTheOpenCells) {
       ASSERT_NEAR(k.volume[i], c.volume[i], 1e-12 * W);
     }
   }
+}
+
+}  // namespace
+}  // namespace pack::voronoi
+
+namespace pack::voronoi {
+namespace {
+
+// The volumes-only path (faces = false, what the benchmark times) gives the same volumes
+// and flags as the full one, and no faces.
+TEST(TessellationRandom, VolumesOnlyPathMatchesFullPath) {
+  Snapshot s = testutil::random_overlapping(3000, 0.2, 1.2, 14.0, 9);
+  s.box.periodic[2] = false;
+  TessellationOptions full, lean;
+  lean.faces = false;
+  full.block_points = lean.block_points = 800;
+  const Tessellation a = tessellate(s, full), b = tessellate(s, lean);
+  EXPECT_EQ(a.volume, b.volume);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(b.faces.size(), 0u);
+  EXPECT_EQ(b.face_offset, std::vector<std::uint32_t>(s.size() + 1, 0));
+  EXPECT_EQ(a.n_empty, b.n_empty);
+  EXPECT_EQ(a.n_clipped, b.n_clipped);
+  EXPECT_GT(a.n_clipped, 0u);
+  EXPECT_EQ(a.n_centre_outside, b.n_centre_outside);
+  EXPECT_EQ(a.volume_sum_error, b.volume_sum_error);
 }
 
 }  // namespace

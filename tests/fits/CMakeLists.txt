@@ -9,3 +9,7 @@ pack_add_test(test_fit_eos_tool SOURCES test_tool.cpp LIBS pack_csv)
 add_dependencies(test_fit_eos_tool fit-eos)
 target_compile_definitions(test_fit_eos_tool PRIVATE
   PACK_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/sample_data")
+# Golden-table regression of the whole fit set on sample_data/ (tests/data/fits/README.md).
+pack_add_test(test_fits_regression SOURCES test_regression.cpp LIBS pack_fits)
+target_compile_definitions(test_fits_regression PRIVATE
+  PACK_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/sample_data")

@@ -69,9 +69,13 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
     o << "recomputed(tol=" << opt.threshold_tol << ")";
     fb.threshold_source = o.str();
     std::optional<double> mu = opt.mu_f ? opt.mu_f : s.meta_double("mu_f");
-    if (!mu || !std::isfinite(*mu) || *mu < 0)
+    if (mu && (!std::isfinite(*mu) || *mu < 0))
+      throw InputError(where + ": mu_f = " + std::to_string(*mu) + " must be a finite number >= 0");
+    if (!mu && opt.thresholds == ThresholdSource::Recompute)
       throw InputError(where + ": recomputing the sliding threshold needs mu_f >= 0 "
                                "(metadata 'mu_f' or the option), found none");
+    // Auto without any mu_f: the sliding state is unknown (said, not guessed).
+    fb.sliding_known = mu.has_value();
     const double w = opt.work_of_adhesion ? *opt.work_of_adhesion : s.meta_double("w").value_or(0.0);
     if (!std::isfinite(w) || w < 0)
       throw InputError(where + ": work of adhesion w = " + std::to_string(w) + " must be >= 0 (J/m^2)");
@@ -90,7 +94,7 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
       const double fc = 1.5 * std::numbers::pi * w * R;  // F_C, PHYSICS.md JKR
       std::uint32_t fl = ct.flags & kContactAdhesiveTail;
       // Coulomb limit mu_f |F_ne + 2 F_C| (ContactFlag comment, Marshall 2009).
-      if (at_limit(ct.tangential_force.norm(), *mu * std::abs(fne + 2 * fc), opt.threshold_tol))
+      if (mu && at_limit(ct.tangential_force.norm(), *mu * std::abs(fne + 2 * fc), opt.threshold_tol))
         fl |= kContactSliding;
       if (opt.rolling_limit && at_limit(ct.rolling_torque.norm(), opt.rolling_limit(ct, ri, rj), opt.threshold_tol))
         fl |= kContactRolling;
@@ -134,6 +138,9 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
   if (!fb.rolling_known || !fb.twisting_known)
     fb.note = "rolling/twisting thresholds unknown (no flags, no limit given): "
               "counted as below threshold";
+  if (!fb.sliding_known)
+    fb.note = (fb.note.empty() ? "" : fb.note + "; ") +
+              "sliding threshold unknown (no flags, no mu_f): counted as below threshold";
   return fb;
 }
 

@@ -33,7 +33,8 @@ struct ForceBalanceOptions {
   ThresholdSource thresholds = ThresholdSource::Auto;
   /// Relative tolerance: a contact is at a threshold when |load| >= (1 - tol) * limit.
   double threshold_tol = 1e-3;
-  /// Friction coefficient; default: snapshot metadata "mu_f". Needed to recompute sliding.
+  /// Friction coefficient; default: snapshot metadata "mu_f". Needed to recompute sliding:
+  /// without it Recompute throws, Auto reports the sliding state as unknown.
   std::optional<double> mu_f;
   /// Work of adhesion w (J/m^2) for F_C = (3/2) pi w R (PHYSICS.md, JKR); default:
   /// metadata "w", else 0 (no adhesion).
@@ -76,8 +77,8 @@ struct ForceBalance {
 
 /// Computes the counts. A snapshot without a contact list, or whose contacts all have
 /// zero force, gives has_forces = false (not an error). Throws InputError for a
-/// bad tolerance, a region of wrong size, or a missing mu_f when sliding must be
-/// recomputed.
+/// bad tolerance, a region of wrong size, a negative mu_f or w, or a missing mu_f
+/// with ThresholdSource::Recompute.
 ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt = {});
 
 /// Z from the counting formula Z = 6 (1 + f1) / (1 + 2 f2 + 3 g) (paper eq. ZmiuAd).

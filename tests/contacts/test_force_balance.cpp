@@ -201,6 +201,12 @@ TEST(ForceBalance, BadOptionsAreInputErrors) {
   ForceBalanceOptions opt;
   opt.thresholds = ThresholdSource::Recompute;
   EXPECT_THROW(force_balance(s, opt), InputError);  // no mu_f anywhere
+  // Auto without flags and without mu_f: sliding unknown, said, not an error.
+  ForceBalance fb = force_balance(s);
+  EXPECT_FALSE(fb.sliding_known);
+  EXPECT_NE(fb.note.find("sliding threshold unknown"), std::string::npos);
+  opt.mu_f = -0.1;
+  EXPECT_THROW(force_balance(s, opt), InputError);
   opt.mu_f = 0.1;
   EXPECT_NO_THROW(force_balance(s, opt));
   opt.threshold_tol = 1.5;

@@ -125,3 +125,37 @@ TEST(FreeVolumeOnTessellation, OpenBoundaryCellsCountedAndExcluded) {
 }
 
 }  // namespace
+
+namespace {
+
+// Stress: overlapping polydisperse spheres (radii 0.1..1 in a cube of side 12) give
+// empty cells and centres outside their own power cell; those are excluded and counted,
+// every used cell keeps 4 pi and the identity, and no value is NaN.
+TEST(FreeVolumeOnTessellation, OverlappingPolydisperseStress) {
+  Snapshot s = testutil::random_overlapping(3000, 0.1, 1.0, 12.0, 5);
+  TessellationOptions o;
+  o.polygons = true;
+  Tessellation t = tessellate(s, o);
+  OmegaSOptions opt;
+  opt.particle_moments = true;
+  OmegaSDistribution d = omega_s_distribution(s, t, {}, opt);
+  EXPECT_GT(d.n_centre_outside + d.n_empty, 0u);
+  EXPECT_EQ(d.n_used + d.n_centre_outside + d.n_empty, s.size());
+  EXPECT_NEAR(d.mean, d.mean_cell_omega, 1e-10 * (1 + std::abs(d.mean)));
+  for (double p : d.P_greater) EXPECT_TRUE(std::isfinite(p));
+  for (double p : d.density) EXPECT_TRUE(std::isfinite(p));
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < s.size() && checked < 200; ++i) {
+    if (!d.used[i]) continue;
+    ++checked;
+    double sum = 0;
+    for (std::uint32_t f = t.face_offset[i]; f < t.face_offset[i + 1]; ++f)
+      sum += FaceSolidAngle(t.vertices.data() + t.vertex_offset[f], t.vertex_offset[f + 1] - t.vertex_offset[f],
+                            t.faces[f].normal, t.faces[f].distance)
+                 .total();
+    EXPECT_NEAR(sum, 4 * kPi, 1e-9);
+    EXPECT_TRUE(std::isfinite(d.particle_variance[i]));
+  }
+}
+
+}  // namespace

@@ -457,6 +457,8 @@ struct H5mdTrajectoryWriter::Impl : WriterCore {
 H5mdTrajectoryWriter::H5mdTrajectoryWriter(const std::string& path, bool overwrite)
     : impl_(std::make_unique<Impl>(path, overwrite, true)) {}
 
+H5mdTrajectoryWriter::H5mdTrajectoryWriter(H5mdTrajectoryWriter&&) noexcept = default;
+
 // Members close in reverse order: HDF5 ids before the AtomicFile that removes the
 // temporary file when close() was never reached.
 H5mdTrajectoryWriter::~H5mdTrajectoryWriter() {
@@ -465,13 +467,15 @@ H5mdTrajectoryWriter::~H5mdTrajectoryWriter() {
 }
 
 void H5mdTrajectoryWriter::append(const Snapshot& s, const std::vector<ExtraColumn>& extra) {
+  if (!impl_) throw InternalError("H5mdTrajectoryWriter: append() on a moved-from writer");
   SilenceHdf5 quiet;
   impl_->append(s, extra);
 }
 
-std::size_t H5mdTrajectoryWriter::frames() const { return impl_->frames; }
+std::size_t H5mdTrajectoryWriter::frames() const { return impl_ ? impl_->frames : 0; }
 
 void H5mdTrajectoryWriter::close() {
+  if (!impl_) throw InternalError("H5mdTrajectoryWriter: close() on a moved-from writer");
   SilenceHdf5 quiet;
   impl_->close();
 }

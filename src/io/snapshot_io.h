@@ -110,6 +110,7 @@ class H5mdTrajectoryWriter {
   /// Throws OutputError if `path` exists and !overwrite or its directory is missing.
   explicit H5mdTrajectoryWriter(const std::string& path, bool overwrite = false);
   ~H5mdTrajectoryWriter();
+  H5mdTrajectoryWriter(H5mdTrajectoryWriter&&) noexcept;
   H5mdTrajectoryWriter(const H5mdTrajectoryWriter&) = delete;
   H5mdTrajectoryWriter& operator=(const H5mdTrajectoryWriter&) = delete;
   /// Appends one frame. Throws InputError if it does not match the first frame.

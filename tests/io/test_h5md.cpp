@@ -316,7 +316,9 @@ TEST(H5mdTrajectory, FramesAppendAndReadBackBySelection) {
     }
     EXPECT_EQ(w.frames(), 3u);
     EXPECT_FALSE(std::filesystem::exists(p));  // appears only on close()
-    w.close();
+    pack::io::H5mdTrajectoryWriter moved(std::move(w));  // movable, e.g. into an optional
+    EXPECT_EQ(moved.frames(), 3u);
+    moved.close();
   }
   EXPECT_EQ(pack::io::list_timesteps(p), (std::vector<std::int64_t>{0, 1000, 2000}));
   FrameSelection all;

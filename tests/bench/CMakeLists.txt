@@ -1,6 +1,8 @@
 # Benchmarks: built, not run by ctest (they print tables; see DOCS-*.md for figures).
 add_executable(bench_io bench_io.cpp)
 target_link_libraries(bench_io PRIVATE pack_io ZLIB::ZLIB)
+target_compile_definitions(bench_io PRIVATE PACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PACK_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 # Structure benchmark (structure engineer): omega_s exact vs sampled, Z-only vs full.
 add_executable(bench_structure bench_structure.cpp)
 target_link_libraries(bench_structure PRIVATE pack_freevolume pack_voronoi pack_contacts)

@@ -7,8 +7,9 @@
 // Files are written to a scratch directory and read back while still in the page cache,
 // so the figures are parsing/format costs, not disk speed.
 //
-// Usage: bench_io [--sizes 100000,1000000] [--dir /tmp/bench_io] [--reps 2]
+// Usage: bench_io [--sizes 100000,1000000] [--dir /tmp/bench_io] [--reps 2] [--json FILE]
 #include <sys/resource.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/errors.h"
 #include "io/snapshot_io.h"
 #include "io/text_source.h"
@@ -121,7 +123,15 @@ double child_peak_rss_mb(const std::string& self, const std::string& mode, const
   return v;
 }
 
+struct Row {
+  std::string what, note;
+  std::size_t n;
+  double seconds, megabytes;
+};
+std::vector<Row> g_rows;  // every printed row, for --json
+
 void row(const char* what, std::size_t n, double seconds, double megabytes, const std::string& note) {
+  g_rows.push_back(Row{what, note, n, seconds, megabytes});
   std::printf("| %-34s | %8zu | %9.3f | %9.1f | %-34s |\n", what, n, seconds,
               megabytes > 0 ? megabytes / seconds : 0.0, note.c_str());
 }
@@ -130,6 +140,51 @@ std::string ratio(const char* label, double ours, double peer) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%.2fx %s", peer / ours, label);
   return buf;
+}
+
+std::string json_escape(const std::string& v) {
+  std::string o;
+  for (char c : v) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) >= 32) o += c;
+  }
+  return o;
+}
+
+std::string first_line_of(const std::string& cmd) {
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return "";
+  char buf[512] = {0};
+  if (!std::fgets(buf, sizeof buf, p)) buf[0] = 0;
+  pclose(p);
+  std::string s(buf);
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+/// Writes the rows with machine, CPU, compiler, build type, commit, date and load, as
+/// STYLE.md 8 asks for baselines (compare only like with like).
+void write_json(const std::string& path, int reps) {
+  pack::AtomicFile f(path, true);
+  auto& o = f.stream();
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::string cpu = first_line_of("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'");
+  const std::string commit = first_line_of("git -C '" PACK_SOURCE_DIR "' rev-parse HEAD 2>/dev/null");
+  const std::string date = first_line_of("date -u +%Y-%m-%dT%H:%M:%SZ");
+  const std::string load = first_line_of("cut -d' ' -f1-3 /proc/loadavg");
+  o << "{\n  \"benchmark\": \"bench_io\",\n  \"machine\": \"" << json_escape(host) << "\",\n  \"cpu\": \""
+    << json_escape(cpu) << "\",\n  \"compiler\": \"" << json_escape(__VERSION__) << "\",\n  \"build_type\": \""
+    << PACK_BUILD_TYPE << "\",\n  \"commit\": \"" << commit << "\",\n  \"date\": \"" << date
+    << "\",\n  \"load_average\": \"" << load << "\",\n  \"reps\": " << reps << ",\n  \"rows\": [\n";
+  for (std::size_t k = 0; k < g_rows.size(); ++k) {
+    const Row& r = g_rows[k];
+    o << "    {\"operation\": \"" << json_escape(r.what) << "\", \"n\": " << r.n << ", \"seconds\": " << r.seconds
+      << ", \"mb_per_s\": " << (r.megabytes > 0 ? r.megabytes / r.seconds : 0.0) << ", \"vs_peer\": \""
+      << json_escape(r.note) << "\"}" << (k + 1 < g_rows.size() ? "," : "") << "\n";
+  }
+  o << "  ]\n}\n";
+  f.commit();
 }
 
 }  // namespace
@@ -151,6 +206,7 @@ int main(int argc, char** argv) {
   std::vector<std::size_t> sizes = {100000, 1000000};
   std::string dir = (std::filesystem::temp_directory_path() / "bench_io").string();
   int reps = 2;
+  std::string json;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--sizes" && a + 1 < argc) {
@@ -162,8 +218,10 @@ int main(int argc, char** argv) {
       dir = argv[++a];
     } else if (arg == "--reps" && a + 1 < argc) {
       reps = std::max(1, std::atoi(argv[++a]));
+    } else if (arg == "--json" && a + 1 < argc) {
+      json = argv[++a];
     } else {
-      std::fprintf(stderr, "usage: bench_io [--sizes N1,N2] [--dir DIR] [--reps R]\n");
+      std::fprintf(stderr, "usage: bench_io [--sizes N1,N2] [--dir DIR] [--reps R] [--json FILE]\n");
       return 2;
     }
   }
@@ -253,6 +311,10 @@ int main(int argc, char** argv) {
                 nmax, mb(std::filesystem::file_size(three)), base, scan, last);
     std::filesystem::remove(one);
     std::filesystem::remove(three);
+    if (!json.empty()) {
+      write_json(json, reps);
+      std::printf("JSON written to %s\n", json.c_str());
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_io: %s\n", e.what());
     return pack::exit_code(e);

@@ -28,8 +28,9 @@ struct NeighbourPair {
 class NeighbourGrid {
  public:
   /// `positions` must lie in the box along open axes (Snapshot::validate_and_wrap
-  /// guarantees it; wrapped periodic coordinates). Throws InputError if cutoff is not
-  /// a positive finite number.
+  /// guarantees it; wrapped periodic coordinates). The grid keeps references to `box`
+  /// and `positions`: both must outlive it and stay unchanged. Throws InputError if
+  /// cutoff is not a positive finite number.
   NeighbourGrid(const Box& box, const std::vector<Vec3>& positions, double cutoff);
 
   /// All pairs (i <= j, one record per periodic image) with distance <= cutoff,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <mutex>
 
 #include "core/errors.h"
 #include "core/snapshot.h"
@@ -102,7 +103,19 @@ class DampingTsuji final : public Part {
  public:
   explicit DampingTsuji(double e) : restitution_(e) {
     check_range("damping tsuji", "e", e, 0, 1, true);
-    alpha_ = kernel::alpha_for_restitution(e);
+    alpha_ = cached_alpha(e);
+  }
+  // The calibration integrates ~40 impacts (~50 ms); models are rebuilt for metadata and
+  // checkpoints, so remember the few values a run uses.
+  static double cached_alpha(double e) {
+    static std::mutex mu;
+    static std::map<double, double> cache;
+    std::lock_guard<std::mutex> lock(mu);
+    auto it = cache.find(e);
+    if (it != cache.end()) return it->second;
+    const double a = kernel::alpha_for_restitution(e);
+    cache.emplace(e, a);
+    return a;
   }
   const char* keyword() const noexcept override { return "tsuji"; }
   Mechanism mechanism() const noexcept override { return Mechanism::Damping; }

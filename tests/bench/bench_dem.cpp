@@ -6,7 +6,10 @@
 //     r_p = 5 um, E = 5 MPa, dt = 0.1 t_R, jkr + tsuji + mindlin + rolling sds + twisting
 //     marshall), ours on 1 and 2 threads against `lmp` running the emitted input with
 //     exactly our injections, in the same run, one core; and N = 1e4 in a wider box.
-// Usage: bench_dem [--steps S] [--steps-large S] [--no-lammps]. CPU time is measured with
+//  4. (--study N) run time against error: phi and Z of finished depositions over seeds as
+//     E is reduced and dt grows.
+// Usage: bench_dem [--steps S] [--steps-large S] [--no-lammps] [--study N [--seeds K]].
+// CPU time is measured with
 // getrusage (the machine may be shared: wall time would measure the neighbours).
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -243,23 +246,127 @@ void bench_throughput(const std::string& root, std::int64_t steps, std::int64_t 
   }
 }
 
+// Bulk packing fraction (centres in a slab 4 r_p above the floor and 4 r_p below the
+// highest centre, volume of those spheres / slab volume) and mean contact number Z over
+// the same spheres (every contact of the DEM list counts, floor contacts excluded).
+struct Packing {
+  double phi = 0, z = 0;
+};
+Packing measure(const Deposition& run) {
+  const auto& x = run.engine().positions();
+  const auto& r = run.engine().radii();
+  double top = 0;
+  for (const auto& p : x) top = std::max(top, p[2]);
+  const double rp = run.config().r_p, lo = 4 * rp, hi = top - 4 * rp;
+  Packing p;
+  if (hi <= lo) return p;
+  std::vector<int> in(x.size(), 0), z(x.size(), 0);
+  double vol = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i][2] >= lo && x[i][2] < hi) {
+      in[i] = 1;
+      vol += 4.0 / 3.0 * std::acos(-1.0) * r[i] * r[i] * r[i];
+      ++count;
+    }
+  for (const auto& c : run.engine().contacts())
+    if (c.j >= 0) {
+      ++z[c.i];
+      ++z[c.j];
+    }
+  double zs = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (in[i]) zs += z[i];
+  const double l = run.derived().box_side;
+  p.phi = vol / (l * l * (hi - lo));
+  p.z = count ? zs / count : 0;
+  return p;
+}
+
+void error_study(std::int64_t n, int seeds) {
+  std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = 8, mu_f = 0.3, %d seeds)\n",
+              static_cast<long long>(n), seeds);
+  std::printf("| E (Pa) | a0/r_p | dt / t_R | phi mean | phi sd | Z mean | Z sd | CPU s per run | stopped at rest |\n|---|---|---|---|---|---|---|---|---|\n");
+  struct Setting {
+    double e, dt_r;
+  };
+  for (const Setting st : {Setting{1e9, 0.1}, Setting{0, 0.1}, Setting{0, 0.2}, Setting{1e8, 0.1}, Setting{3e7, 0.1}}) {
+    std::vector<double> phi, z;
+    double cpu = 0, a0 = 0;
+    int rest = 0;
+    for (int s = 0; s < seeds; ++s) {
+      DemConfig c;
+      c.n = n;
+      c.ad = 8.0;
+      c.mu = 0.3;
+      c.seed = static_cast<std::uint64_t>(s + 1);
+      if (st.e > 0) c.youngs_modulus = st.e;
+      c.dt_rayleigh = st.dt_r;
+      const Derived d0 = derive(c);
+      c.max_time = n * d0.interval + 3e-3;
+      Deposition run(c);
+      const double c0 = cpu_self();
+      run.run([](const Deposition&) {});
+      cpu += cpu_self() - c0;
+      rest += run.status() == StopReason::AtRest;
+      const Packing p = measure(run);
+      phi.push_back(p.phi);
+      z.push_back(p.z);
+      a0 = run.derived().a0_radii;
+    }
+    auto stats = [](const std::vector<double>& v, double& m, double& sd) {
+      m = 0;
+      for (double x : v) m += x;
+      m /= v.size();
+      sd = 0;
+      for (double x : v) sd += (x - m) * (x - m);
+      sd = v.size() > 1 ? std::sqrt(sd / (v.size() - 1)) : 0;
+    };
+    double pm, ps, zm, zsd;
+    stats(phi, pm, ps);
+    stats(z, zm, zsd);
+    DemConfig c;
+    c.ad = 8.0;
+    if (st.e > 0) c.youngs_modulus = st.e;
+    std::printf("| %.3g%s | %.3f | %.2f | %.4f | %.4f | %.3f | %.3f | %.1f | %d/%d |\n", derive(c).youngs_modulus,
+                st.e > 0 ? "" : " (rule)", a0, st.dt_r, pm, ps, zm, zsd, cpu / seeds, rest, seeds);
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenMP threads sleep at barriers instead of spinning: on a shared machine spinning
+  // burns CPU time that the table would count. libgomp reads this at start-up, so set it
+  // and re-execute once.
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);
+  }
   std::int64_t steps = 60000, steps_large = 6000;
   bool lammps = true;
+  std::int64_t study_n = 0;
+  int study_seeds = 3;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--steps-large") && i + 1 < argc) steps_large = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-lammps")) lammps = false;
+    else if (!std::strcmp(argv[i], "--study") && i + 1 < argc) study_n = std::atoll(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) study_seeds = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_dem [--steps S] [--steps-large S] [--no-lammps]\n");
+      std::fprintf(stderr, "usage: bench_dem [--steps S] [--steps-large S] [--no-lammps] "
+                           "[--study N [--seeds K]]\n");
       return 2;
     }
   }
   const std::string root = (std::filesystem::temp_directory_path() / ("bench_dem_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(root);
   std::printf("# bench_dem (work directory %s)\n", root.c_str());
+  if (study_n > 0) {  // only the (long) run-time-vs-error study
+    error_study(study_n, study_seeds);
+    return 0;
+  }
   bench_inversion();
   if (lammps) bench_lammps_force_curve(root);
   bench_throughput(root, steps, steps_large, lammps);

@@ -4,6 +4,7 @@
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -118,6 +119,12 @@ int main(int argc, char** argv) {
       const std::string dir = vm["equilibrium-diagram"].as<std::string>();
       const auto files = write_equilibrium_diagram(dir, cfg, force);
       for (const auto& f : files) std::printf("%s\n", f.c_str());
+      // The plot itself: gnuplot (gnuplot-nox, .ci/install-deps) if it is installed.
+      const std::string cmd = "cd '" + dir + "' && gnuplot equilibrium.gp 2>/dev/null";
+      if (std::system("command -v gnuplot >/dev/null 2>&1") == 0 && std::system(cmd.c_str()) == 0)
+        std::printf("%s/equilibrium.png\n", dir.c_str());
+      else if (!quiet)
+        std::fprintf(stderr, "dem-pack: gnuplot not run; plot with: cd %s && gnuplot equilibrium.gp\n", dir.c_str());
       return kExitOk;
     }
     const Derived d = derive(cfg);

@@ -13,6 +13,34 @@ double counting_formula_z(double f1, double f2, double g) {
 }
 
 namespace {
+double reduced_radius(double ri, double rj) { return rj > 0 ? ri * rj / (ri + rj) : ri; }  // wall: r_i
+}  // namespace
+
+TorqueLimit marshall_twisting_limit(double mu_f, double w) {
+  if (!std::isfinite(mu_f) || mu_f < 0 || !std::isfinite(w) || w < 0)
+    throw InputError("twisting limit: mu_f = " + std::to_string(mu_f) + " and w = " + std::to_string(w) +
+                     " must be finite and >= 0");
+  return [mu_f, w](const Contact& c, double ri, double rj, double f_ne) {
+    const double fc = 1.5 * std::numbers::pi * w * reduced_radius(ri, rj);
+    return 3 * std::numbers::pi * c.contact_radius * mu_f * std::abs(f_ne + 2 * fc) / 16;
+  };
+}
+
+TorqueLimit marshall_rolling_limit(double w, double e_eff, double xi_crit) {
+  if (!std::isfinite(w) || !(w > 0) || !std::isfinite(e_eff) || !(e_eff > 0) || !std::isfinite(xi_crit) ||
+      !(xi_crit > 0))
+    throw InputError("rolling limit: w = " + std::to_string(w) + " (J/m^2), E* = " + std::to_string(e_eff) +
+                     " (Pa), xi_crit = " + std::to_string(xi_crit) + " (m) must all be positive and finite");
+  return [w, e_eff, xi_crit](const Contact& c, double ri, double rj, double) {
+    const double R = reduced_radius(ri, rj);
+    const double fc = 1.5 * std::numbers::pi * w * R;
+    const double a0 = std::cbrt(9 * std::numbers::pi * (0.5 * w) * R * R / e_eff);
+    const double x = c.contact_radius / a0;
+    return 4 * fc * x * std::sqrt(x) * xi_crit;
+  };
+}
+
+namespace {
 bool at_limit(double load, double limit, double tol) {
   // A zero limit (frictionless, or no adhesion and no load) is always reached.
   return std::abs(load) >= (1 - tol) * std::abs(limit);
@@ -96,10 +124,11 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
       // Coulomb limit mu_f |F_ne + 2 F_C| (ContactFlag comment, Marshall 2009).
       if (mu && at_limit(ct.tangential_force.norm(), *mu * std::abs(fne + 2 * fc), opt.threshold_tol))
         fl |= kContactSliding;
-      if (opt.rolling_limit && at_limit(ct.rolling_torque.norm(), opt.rolling_limit(ct, ri, rj), opt.threshold_tol))
+      if (opt.rolling_limit &&
+          at_limit(ct.rolling_torque.norm(), opt.rolling_limit(ct, ri, rj, fne), opt.threshold_tol))
         fl |= kContactRolling;
       if (opt.twisting_limit &&
-          at_limit(ct.twisting_torque.norm(), opt.twisting_limit(ct, ri, rj), opt.threshold_tol))
+          at_limit(ct.twisting_torque.norm(), opt.twisting_limit(ct, ri, rj, fne), opt.threshold_tol))
         fl |= kContactTwisting;
       fb.flags[c] = fl;
     }

@@ -23,9 +23,19 @@ enum class ThresholdSource {
 };
 
 /// Limit (N m) of a contact's rolling or twisting torque, for recomputed thresholds.
-/// Arguments: the contact, radius of i, radius of j (0 for the wall). The DEM's
-/// contact model knows these limits (Marshall 2009); there is no model-free rule.
-using TorqueLimit = std::function<double(const Contact&, double r_i, double r_j)>;
+/// Arguments: the contact, radius of i, radius of j (0 for the wall), the signed normal
+/// force F_ne (N, > 0 repulsive). These limits belong to the contact model; there is no
+/// model-free rule. marshall_*_limit() give those of our DEM (Marshall 2009).
+using TorqueLimit = std::function<double(const Contact&, double r_i, double r_j, double f_ne)>;
+
+/// Twisting limit of the DEM's model (src/dem/contact_kernels.h, Marshall 2009):
+/// M_t,crit = 3 pi a F_s,crit / 16 with F_s,crit = mu_f |F_ne + 2 F_C|, F_C = (3/2) pi w R,
+/// a = Contact::contact_radius. mu_f >= 0, w >= 0 (J/m^2); InputError otherwise.
+TorqueLimit marshall_twisting_limit(double mu_f, double w);
+/// Rolling limit of the DEM's model: M_r,crit = 4 F_C (a/a0)^(3/2) xi_crit, with
+/// a0^3 = 9 pi gamma R^2 / E*, gamma = w / 2 (PHYSICS.md JKR). e_eff = E* (Pa) > 0,
+/// xi_crit (m) > 0, w > 0; InputError otherwise.
+TorqueLimit marshall_rolling_limit(double w, double e_eff, double xi_crit);
 
 struct ForceBalanceOptions {
   /// Region mask (one entry per particle, nonzero = in the region); empty = all.

@@ -163,8 +163,8 @@ TEST(ForceBalance, RecomputedTorqueLimitsFromCallbacks) {
   ForceBalance unknown = force_balance(s, opt);
   EXPECT_FALSE(unknown.rolling_known);
   EXPECT_NE(unknown.note.find("unknown"), std::string::npos);
-  opt.rolling_limit = [](const Contact&, double, double) { return 5e-3; };
-  opt.twisting_limit = [](const Contact&, double, double) { return 1.0; };
+  opt.rolling_limit = [](const Contact&, double, double, double) { return 5e-3; };
+  opt.twisting_limit = [](const Contact&, double, double, double) { return 1.0; };
   ForceBalance fb = force_balance(s, opt);
   EXPECT_TRUE(fb.rolling_known);
   EXPECT_FALSE(fb.flags[0] & kContactRolling);
@@ -175,6 +175,43 @@ TEST(ForceBalance, RecomputedTorqueLimitsFromCallbacks) {
   EXPECT_DOUBLE_EQ(fb.N_t, 4);
   EXPECT_DOUBLE_EQ(fb.N_T, 4);
   EXPECT_DOUBLE_EQ(fb.Z_predicted, 12.0 / 5);
+}
+
+// The DEM's Marshall (2009) limits: twisting 3 pi a F_s,crit / 16, rolling
+// 4 F_C (a/a0)^(3/2) xi_crit; a contact exactly at each limit is flagged, 1% below is not.
+TEST(ForceBalance, MarshallTorqueLimits) {
+  const double r = 1e-6, mu = 0.3, w = 0.03, estar = 1e8, xi = 2e-9;
+  Snapshot s = cluster(r);
+  s.set_meta("mu_f", mu);
+  s.set_meta("w", w);
+  const double R = r / 2, fc = 1.5 * std::numbers::pi * w * R;
+  const double a0 = std::cbrt(9 * std::numbers::pi * (w / 2) * R * R / estar);
+  const double fne = 0.3 * fc, a = 1.2 * a0;
+  const double mt = 3 * std::numbers::pi * a * mu * std::abs(fne + 2 * fc) / 16;
+  const double mr = 4 * fc * std::pow(a / a0, 1.5) * xi;
+  for (int c = 0; c < 2; ++c) {
+    Contact ct;
+    ct.i = c;
+    ct.j = c + 1;
+    ct.normal_force = Vec3(-fne, 0, 0);
+    ct.contact_radius = a;
+    const double frac = c == 0 ? 1.0 : 0.99;
+    ct.twisting_torque = Vec3(frac * mt, 0, 0);
+    ct.rolling_torque = Vec3(0, frac * mr, 0);
+    s.contacts.push_back(ct);
+  }
+  s.validate_and_wrap();
+  ForceBalanceOptions opt;
+  opt.twisting_limit = marshall_twisting_limit(mu, w);
+  opt.rolling_limit = marshall_rolling_limit(w, estar, xi);
+  ForceBalance fb = force_balance(s, opt);
+  EXPECT_TRUE(fb.rolling_known && fb.twisting_known);
+  EXPECT_EQ(fb.flags[0] & (kContactRolling | kContactTwisting), kContactRolling | kContactTwisting);
+  EXPECT_EQ(fb.flags[1] & (kContactRolling | kContactTwisting), 0u);
+  EXPECT_DOUBLE_EQ(fb.frac_rolling, 0.5);
+  EXPECT_DOUBLE_EQ(fb.frac_twisting, 0.5);
+  EXPECT_THROW(marshall_rolling_limit(w, 0, xi), InputError);
+  EXPECT_THROW(marshall_twisting_limit(-1, w), InputError);
 }
 
 TEST(ForceBalance, NoForcesIsReportedAndSkipped) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "core/errors.h"
 #include "fits/fit_common.h"
@@ -50,33 +51,59 @@ double crossing(const Distribution& c, double level) {
 
 }  // namespace
 
-std::vector<Distribution> read_distributions(const std::string& path) {
+std::vector<Distribution> read_distributions(const std::string& path, const CurveMeta* meta) {
   io::CsvTable t = io::read_csv(path);
-  auto col = [&](const std::string& n) {
-    auto c = t.column(n);
-    if (!c) {
-      std::string have;
-      for (const auto& h : t.columns) have += " " + h;
-      throw InputError(path + ": missing column '" + n +
-                       "' (expected Ad, mu_f, Z, omega_s, P_gt [, P_err]; columns:" + have + ")");
-    }
+  std::string have;
+  for (const auto& h : t.columns) have += " " + h;
+  const std::string expected =
+      meta ? "omega_s, P_gt or P_greater [, P_err or P_greater_err]"
+           : "Ad, mu_f, Z, omega_s, P_gt or P_greater [, P_err or P_greater_err]";
+  // First present column among the names (voro-analyze --omega-table writes P_greater).
+  auto find = [&](std::initializer_list<const char*> names) -> std::optional<std::size_t> {
+    for (const char* n : names)
+      if (auto c = t.column(n)) return c;
+    return std::nullopt;
+  };
+  auto col = [&](std::initializer_list<const char*> names) {
+    auto c = find(names);
+    if (!c)
+      throw InputError(path + ": missing column '" + *names.begin() + "' (expected " + expected +
+                       "; columns:" + have + ")" +
+                       (meta || t.column("Ad") ? ""
+                                               : "; a single-curve table (e.g. voro-analyze "
+                                                 "--omega-table) needs --distribution "
+                                                 "FILE,AD,MU_F,Z"));
     return *c;
   };
-  const std::size_t cad = col("Ad"), cmu = col("mu_f"), cz = col("Z"), cw = col("omega_s"),
-                    cp = col("P_gt");
-  const auto cerr = t.column("P_err");
+  std::optional<std::size_t> cad, cmu, cz;
+  if (!meta) {
+    cad = col({"Ad"});
+    cmu = col({"mu_f"});
+    cz = col({"Z"});
+  }
+  const std::size_t cw = col({"omega_s"}), cp = col({"P_gt", "P_greater"});
+  const auto cerr = find({"P_err", "P_greater_err"});
+  if (meta) {
+    const std::string what = path + ": --distribution ";
+    if (!(meta->ad >= 0 && std::isfinite(meta->ad)))
+      throw InputError(what + "AD: expected Ad >= 0");
+    if (!(meta->mu_f >= 0 && std::isfinite(meta->mu_f)))
+      throw InputError(what + "MU_F: expected mu_f >= 0");
+    if (!(meta->z > 0 && std::isfinite(meta->z))) throw InputError(what + "Z: expected Z > 0");
+  }
   std::vector<Distribution> out;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const std::string where = path + ":" + std::to_string(t.line_of_row[r]);
-    const double ad = t.number(r, cad), mu = t.number(r, cmu), z = t.number(r, cz),
+    const double ad = meta ? meta->ad : t.number(r, *cad),
+                 mu = meta ? meta->mu_f : t.number(r, *cmu), z = meta ? meta->z : t.number(r, *cz),
                  w = t.number(r, cw), p = t.number(r, cp);
     auto bad = [&](std::size_t c, const std::string& e, double v) {
       throw InputError(where + ": column '" + t.columns[c] + "': expected " + e + ", found " +
                        std::to_string(v));
     };
-    if (ad < 0) bad(cad, "Ad >= 0", ad);
-    if (mu < 0) bad(cmu, "mu_f >= 0", mu);
-    if (!(z > 0)) bad(cz, "Z > 0", z);
+    if (cad && ad < 0) bad(*cad, "Ad >= 0", ad);
+    if (cmu && mu < 0) bad(*cmu, "mu_f >= 0", mu);
+    if (cz && !(z > 0)) bad(*cz, "Z > 0", z);
     if (!(p >= 0 && p <= 1)) bad(cp, "P_gt in [0, 1]", p);
     double e = 0;
     if (cerr) {

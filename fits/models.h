@@ -83,10 +83,18 @@ struct Distribution {
   std::string where;                         // "file:line" of its first row
 };
 
-/// Reads distributions from a CSV with columns Ad, mu_f, Z, omega_s, P_gt (optional
-/// P_err): one row per grid value, one curve per (Ad, mu_f). Throws InputError naming
-/// file:line:column for bad values (P_gt outside [0, 1], Z <= 0, ...).
-std::vector<Distribution> read_distributions(const std::string& path);
+/// Ad, mu_f and Z of a single-curve table that does not carry them as columns.
+struct CurveMeta {
+  double ad = 0, mu_f = 0, z = 0;
+};
+
+/// Reads distributions. Without `meta`: a CSV with columns Ad, mu_f, Z, omega_s, P_gt
+/// (optional P_err), one row per grid value, one curve per (Ad, mu_f). With `meta`: one
+/// curve (e.g. the table of voro-analyze --omega-table) with columns omega_s and P_gt or
+/// P_greater (optional P_err or P_greater_err), its Ad, mu_f, Z taken from meta. Throws
+/// InputError naming file:line:column for bad values (P outside [0, 1], Z <= 0, ...).
+std::vector<Distribution> read_distributions(const std::string& path,
+                                             const CurveMeta* meta = nullptr);
 
 /// Collapse of the curves of one Ad: P_> = q exp(-(omega_s Z^gamma / y0)^beta), a
 /// stretched exponential master curve f (the seed's f(y; Ad); Ad -> 0 gives q = 1,

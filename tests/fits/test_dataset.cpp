@@ -162,3 +162,27 @@ TEST(ReadDistributions, CurvesAndErrors) {
   auto r = write("dist_z.csv", "Ad,mu_f,Z,omega_s,P_gt\n8,0.1,3,0.5,0.5\n8,0.1,4,0.6,0.4\n");
   EXPECT_THROW(read_distributions(r), InputError);
 }
+
+TEST(ReadDistributions, SingleCurveTableOfVoroAnalyze) {
+  // voro-analyze --omega-table: omega_s, P_greater, P_greater_err, density; no Ad/mu_f/Z.
+  auto p = write("omega_table.csv",
+                 "# omega_s method: exact\nomega_s,P_greater,P_greater_err,density\n"
+                 "0.001,0.99,0,1\n0.5,0.6,0,0.8\n");
+  try {
+    read_distributions(p);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--distribution FILE,AD,MU_F,Z"), std::string::npos)
+        << e.what();
+  }
+  const CurveMeta meta{8.0, 0.1, 3.2};
+  auto d = read_distributions(p, &meta);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_DOUBLE_EQ(d[0].ad, 8.0);
+  EXPECT_DOUBLE_EQ(d[0].z, 3.2);
+  ASSERT_EQ(d[0].p_gt.size(), 2u);
+  EXPECT_DOUBLE_EQ(d[0].p_gt[1], 0.6);
+  EXPECT_TRUE(d[0].p_err.empty());  // zero errors (exact method) = unweighted
+  const CurveMeta bad{8.0, 0.1, 0.0};
+  EXPECT_THROW(read_distributions(p, &bad), InputError);
+}

@@ -49,12 +49,12 @@ TEST(FitEosTool, HelpListsEveryOptionAndVersionNamesCeres) {
   ToolRun h = run("--help");
   EXPECT_EQ(h.code, 0);
   for (const char* opt :
-       {"--fits",          "--skip-bad", "--plateau-low", "--plateau-high", "--separate-k",
-        "--joint-k",       "--loss",     "--loss-scale",  "--bootstrap",    "--seed",
-        "--distributions", "--json",     "--csv",         "--residuals",    "--predict",
-        "--grid-mu",       "--grid-ad",  "--predictions", "--plot",         "--no-render",
-        "--force",         "--quiet",    "--verbose",     "--threads",      "--version",
-        "Exit codes"})
+       {"--fits",          "--skip-bad",     "--plateau-low", "--plateau-high", "--separate-k",
+        "--joint-k",       "--loss",         "--loss-scale",  "--bootstrap",    "--seed",
+        "--distributions", "--distribution", "--json",        "--csv",          "--residuals",
+        "--predict",       "--grid-mu",      "--grid-ad",     "--predictions",  "--plot",
+        "--no-render",     "--force",        "--quiet",       "--verbose",      "--threads",
+        "--version",       "Exit codes"})
     EXPECT_NE(h.out.find(opt), std::string::npos) << opt;
   ToolRun v = run("--version");
   EXPECT_EQ(v.code, 0);

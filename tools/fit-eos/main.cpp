@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       "voro-analyze is read as is). The fit summary goes to stdout (to stderr when\n"
       "predictions are printed to stdout), notes to stderr.\n\n"
       "Options");
-  std::vector<std::string> inputs, predict;
+  std::vector<std::string> inputs, predict, single_curves;
   std::string fits = "all", loss = "none", distributions, json, csv, residuals, predictions,
               plot_dir, grid_mu, grid_ad, synthetic, synthetic_pgt;
   double plateau_low = 1e-4, plateau_high = 1.0, loss_scale = 1.0, noise_phi = 0.003,
@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
     ("seed", po::value(&seed)->default_value(seed), "seed of bootstrap and --write-synthetic")
     ("distributions", po::value(&distributions), "CSV of P_>(omega_s) curves for the collapse "
                                   "fit: columns Ad, mu_f, Z, omega_s, P_gt [, P_err]")
+    ("distribution", po::value(&single_curves), "FILE,AD,MU_F,Z: one P_>(omega_s) curve "
+                     "with columns omega_s, P_greater [, P_greater_err] (the table of "
+                     "voro-analyze --omega-table) at the given Ad, mu_f and Z (repeatable)")
     ("json", po::value(&json), "write every result (parameters, errors, covariance, "
                                "residuals) as JSON to this file")
     ("csv", po::value(&csv), "write one row per fitted parameter as CSV to this file")
@@ -244,8 +247,20 @@ int main(int argc, char** argv) {
       for (const auto& m : data.messages) std::cerr << "fit-eos: " << m << "\n";
     std::vector<fits::Distribution> dists;
     if (!distributions.empty()) dists = fits::read_distributions(distributions);
+    for (const auto& spec : single_curves) {
+      const auto comma = spec.find(',');
+      if (comma == std::string::npos)
+        throw InputError("--distribution: expected FILE,AD,MU_F,Z, found '" + spec + "'");
+      auto v = numbers(spec.substr(comma + 1), ',', "--distribution");
+      if (v.size() != 3)
+        throw InputError("--distribution: expected FILE,AD,MU_F,Z, found '" + spec + "'");
+      const fits::CurveMeta meta{v[0], v[1], v[2]};
+      for (auto& c : fits::read_distributions(spec.substr(0, comma), &meta))
+        dists.push_back(std::move(c));
+    }
     if (o.select.collapse && dists.empty() && fits != "all")
-      throw InputError("--fits collapse needs --distributions FILE");
+      throw InputError(
+          "--fits collapse needs --distributions FILE or --distribution FILE,AD,MU_F,Z");
 
     fits::FitReport rep = fits::run_fits(data, dists, o);
 
@@ -254,6 +269,7 @@ int main(int argc, char** argv) {
     info.command_line = command_line(argc, argv);
     info.inputs = inputs;
     if (!distributions.empty()) info.inputs.push_back(distributions);
+    for (const auto& spec : single_curves) info.inputs.push_back(spec);
     info.loss = fits::loss_name(o.fit.loss);
     if (!json.empty()) fits::write_json(json, info, data, rep, force);
     if (!csv.empty()) fits::write_params_csv(csv, info, rep, force);

@@ -92,7 +92,6 @@ FitResult solve_counting(const std::vector<CountPoint>& pts,
   const std::size_t tries = std::min<std::size_t>(3, order.size());
   auto loss = detail::make_loss(o);
   std::vector<double> best_x;
-  detail::SolveOutcome best_out;
   double best_cost = 1e300;
   for (std::size_t t = 0; t < tries; ++t) {
     std::vector<double> x = starts[order[t]];
@@ -113,7 +112,6 @@ FitResult solve_counting(const std::vector<CountPoint>& pts,
     if (out.final_cost < best_cost || best_x.empty()) {
       best_cost = out.final_cost;
       best_x = x;
-      best_out = out;
     }
   }
   // Re-solve from the winner to get its covariance (a few iterations: it is converged).
@@ -130,8 +128,9 @@ FitResult solve_counting(const std::vector<CountPoint>& pts,
   if (single) held[1] = true;
   if (!with_g)
     for (int i = 2; i < kP; ++i) held[i] = true;
+  // Its own convergence flag counts: from an unconverged winner (iteration limit) this
+  // second solve may finish the job.
   auto out = detail::solve_block(problem, x.data(), kP, kBounds, held, o, true);
-  if (!best_out.converged) out.converged = out.converged && best_out.converged;
   for (const auto& q : pts)
     r.residuals.push_back(
         {q.mu, q.z, r.weighted ? q.sigma : 1.0, model_z(q, x, single, with_g), q.ad});

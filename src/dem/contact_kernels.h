@@ -114,7 +114,11 @@ inline double jkr_contact_radius_newton(double delta, double a0, double delta_c,
       // Stop at 1e-15 relative, or when the steps stop shrinking: then they are round-off
       // of f (near pull-off f' is small and amplifies it), and s is as good as it gets.
       const double as = std::fabs(step);
-      if (as <= 1e-15 * s || (it > 1 && as >= prev)) {
+      // Quadratic convergence: after a step of relative size 1e-8 the error is ~ C 1e-16
+      // with C = f''/(2 f') = O(1) away from pull-off (f' > 0.1), so stop one iteration
+      // early there; next to pull-off keep iterating to the round-off floor.
+      const double fp = 4 * s * s * s - 2.0 / 3.0;
+      if (as <= 1e-15 * s || (as <= 1e-8 * s && fp > 0.1) || (it > 1 && as >= prev)) {
         if (iterations) *iterations = it + 1;
         return a0 * s * s;
       }

@@ -66,7 +66,12 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, co
     throw ModelError("periodic box side " + format_exact(std::min(s_.box_x, s_.box_y)) +
                      " m is below twice the neighbour cutoff " +
                      format_exact(2 * r_max_ + cutoff_extra_) + " m");
-  x_.push_back(x);
+  Vec3 xw = x;
+  if (s_.periodic_xy) {  // the minimum image assumes positions in [0, L)
+    xw[0] -= s_.box_x * std::floor(xw[0] / s_.box_x);
+    xw[1] -= s_.box_y * std::floor(xw[1] / s_.box_y);
+  }
+  x_.push_back(xw);
   v_.push_back(v);
   w_.push_back(omega);
   f_.push_back(Vec3::Zero());
@@ -90,9 +95,12 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, co
 
 Vec3 Engine::min_image(const Vec3& d) const {
   if (!s_.periodic_xy) return d;
+  // Positions are wrapped into [0, L), so |d| < L and one conditional shift is enough
+  // (cheaper than a division and rounding per pair).
   Vec3 r = d;
-  r[0] -= s_.box_x * std::nearbyint(r[0] / s_.box_x);
-  r[1] -= s_.box_y * std::nearbyint(r[1] / s_.box_y);
+  const double hx = 0.5 * s_.box_x, hy = 0.5 * s_.box_y;
+  r[0] += r[0] > hx ? -s_.box_x : (r[0] < -hx ? s_.box_x : 0.0);
+  r[1] += r[1] > hy ? -s_.box_y : (r[1] < -hy ? s_.box_y : 0.0);
   return r;
 }
 

@@ -47,13 +47,15 @@ std::string script_head(const std::string& name, const std::string& title) {
   s << "# " << title << "\n# Written by fit-eos --plot; data files are beside this script.\n"
     << "# Render: gnuplot " << name << ".gp  (makes " << name << ".png and " << name << ".svg)\n"
     << "if (!exists(\"out\")) out = \"" << name << "\"\n"
+    << "set terminal pngcairo size 900,600 enhanced\nset output out.'.png'\n"
     << "set key outside right\nset grid\n";
   return s.str();
 }
 
 std::string script_tail() {
-  return "set terminal pngcairo size 900,600 enhanced\nset output out.'.png'\nreplot\n"
-         "set terminal svg size 900,600 enhanced\nset output out.'.svg'\nreplot\n"
+  // PNG first (terminal set in the head, so the plot command draws into it), then the
+  // same plot again as SVG.
+  return "set terminal svg size 900,600 enhanced\nset output out.'.svg'\nreplot\n"
          "set output\n";
 }
 

@@ -117,6 +117,8 @@ TEST(Plot, ScriptsAndDataWrittenAndRendered) {
   EXPECT_NE(slurp(dir + "/states.dat").find("ALP 2 0.125"), std::string::npos);
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
   files = write_plots(dir, d, rep, &m, true, true);
+  // gnuplot ran without a warning (e.g. no plotting before a terminal is set).
+  EXPECT_EQ(slurp(dir + "/gnuplot.log"), "");
   for (const char* f : {"fig1a_phi_mu", "fig2b_omega_z"}) {
     EXPECT_GT(fs::file_size(fs::path(dir) / (std::string(f) + ".png")), 1000u) << f;
     EXPECT_NE(slurp(dir + "/" + f + ".svg").find("<svg"), std::string::npos) << f;

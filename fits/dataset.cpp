@@ -1,8 +1,13 @@
 #include "fits/dataset.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <optional>
+#include <sstream>
 
 #include "core/errors.h"
 #include "core/tolerances.h"
@@ -118,6 +123,73 @@ double mean_error(const std::vector<DataPoint>& g, double DataPoint::*val, doubl
   return std::max(internal, spread);
 }
 
+// Fields of a CSV line, counting commas outside double quotes (as io::read_csv splits).
+std::size_t field_count(const std::string& line) {
+  std::size_t n = 1;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) ++n;
+  }
+  return n;
+}
+
+// io::read_csv stops at the first row with the wrong number of fields. With --skip-bad
+// such rows are bad rows like any other: they are replaced by comment lines in a
+// temporary copy (so every other row keeps its line number), counted and reported.
+io::CsvTable read_tolerant(const std::string& path, int& skipped,
+                           std::vector<std::string>& messages) {
+  std::ifstream in(path);
+  if (!in) throw MissingInputError(path + ": cannot open for reading");
+  std::ostringstream copy;
+  std::string line;
+  long lineno = 0;
+  std::size_t header_fields = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    std::string body = line;
+    if (!body.empty() && body.back() == '\r') body.pop_back();
+    const bool blank = body.find_first_not_of(" \t") == std::string::npos;
+    if (blank || body[0] == '#') {
+      copy << line << '\n';
+      continue;
+    }
+    if (header_fields == 0) {
+      header_fields = field_count(body);
+      copy << line << '\n';
+      continue;
+    }
+    const std::size_t n = field_count(body);
+    if (n != header_fields) {
+      ++skipped;
+      messages.push_back("skipped: " + path + ":" + std::to_string(lineno) + ": expected " +
+                         std::to_string(header_fields) + " fields (as in the header), found " +
+                         std::to_string(n));
+      copy << "# fit-eos: skipped row\n";
+      continue;
+    }
+    copy << line << '\n';
+  }
+  const auto tmp =
+      std::filesystem::temp_directory_path() / ("fit-eos-" + std::to_string(::getpid()) + "-" +
+                                                std::filesystem::path(path).filename().string());
+  {
+    std::ofstream out(tmp);
+    out << copy.str();
+    if (!out) throw InputError(path + ": cannot make a temporary copy to skip bad rows");
+  }
+  io::CsvTable t;
+  try {
+    t = io::read_csv(tmp.string());
+  } catch (...) {
+    std::filesystem::remove(tmp);
+    throw;
+  }
+  std::filesystem::remove(tmp);
+  t.source = path;
+  return t;
+}
+
 }  // namespace
 
 Dataset aggregate(std::vector<DataPoint> rows) {
@@ -166,7 +238,20 @@ Dataset read_results(const std::vector<std::string>& paths, bool skip_bad) {
   int skipped = 0, read = 0;
   std::vector<std::string> messages;
   for (const auto& path : paths) {
-    io::CsvTable t = io::read_csv(path);
+    io::CsvTable t;
+    if (skip_bad) {
+      const int before = skipped;
+      t = read_tolerant(path, skipped, messages);
+      read += skipped - before;  // the dropped ragged rows were read, too
+    } else {
+      try {
+        t = io::read_csv(path);
+      } catch (const MissingInputError&) {
+        throw;
+      } catch (const InputError& e) {
+        throw InputError(std::string(e.what()) + " (use --skip-bad to drop bad rows)");
+      }
+    }
     Columns c = find_columns(t);
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       ++read;

@@ -186,3 +186,18 @@ TEST(ReadDistributions, SingleCurveTableOfVoroAnalyze) {
   const CurveMeta bad{8.0, 0.1, 0.0};
   EXPECT_THROW(read_distributions(p, &bad), InputError);
 }
+
+TEST(ReadResults, RaggedRowIsABadRowToo) {
+  auto p =
+      write("ragged.csv", "Ad,mu_f,phi,Z\n1,0.01,0.5,5\n1,0.1,0.5\n1,1,0.4,4\n\"a,b\",1,1,1,1\n");
+  const std::string m = error_of(p);
+  EXPECT_NE(m.find("ragged.csv:3"), std::string::npos) << m;
+  EXPECT_NE(m.find("--skip-bad"), std::string::npos) << m;
+  Dataset d = read_results({p}, true);
+  EXPECT_EQ(d.rows_read, 4);
+  EXPECT_EQ(d.rows_skipped, 2);
+  ASSERT_EQ(d.points.size(), 2u);
+  EXPECT_EQ(d.points[1].where, p + ":4");  // line numbers survive the skipping
+  ASSERT_EQ(d.messages.size(), 2u);
+  EXPECT_NE(d.messages[0].find("ragged.csv:3: expected 4 fields"), std::string::npos);
+}

@@ -3,4 +3,5 @@ pack_add_test(test_dem_kernels SOURCES test_kernels.cpp LIBS pack_dem)
 pack_add_test(test_dem_engine SOURCES test_engine.cpp LIBS pack_dem)
 pack_add_test(test_dem_protocol SOURCES test_protocol.cpp LIBS pack_dem)
 # The full mu_f x Ad stability sweep takes minutes: run it with ctest -L long.
-pack_add_test(test_dem_long SOURCES test_protocol.cpp LIBS pack_dem LABELS long)
+pack_add_test(test_dem_long SOURCES test_long.cpp LIBS pack_dem LABELS long)
+pack_add_test(test_dem_output SOURCES test_output.cpp LIBS pack_dem pack_io)

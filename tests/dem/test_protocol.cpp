@@ -209,39 +209,11 @@ TEST(Deposition, StopsAtRestAndSaysWhich) {
   for (const auto& p : run.engine().positions()) EXPECT_GT(p[2], 0);
 }
 
-namespace {
-// Short deposition: no NaN, no energy above what was put in (kinetic at injection plus
-// the potential energy of the fall).
-void stability_case(double mu, double ad, std::int64_t steps) {
-  DemConfig c = small(30);
-  c.mu = mu;
-  c.ad = ad;
-  c.height_radii = 6;
-  c.interval = 1e-6;
-  Deposition run(c);
-  const double m = c.rho_p * 4.0 / 3.0 * std::numbers::pi * std::pow(c.r_p, 3);
-  double max_ke = 0;
-  for (std::int64_t s = 0; s < steps; s += 1000) {
-    run.advance(1000);
-    ASSERT_NO_THROW(run.engine().check_finite()) << "mu=" << mu << " Ad=" << ad;
-    const auto e = run.engine().energy();
-    max_ke = std::max(max_ke, e.kinetic_translation + e.kinetic_rotation);
-  }
-  const double budget = static_cast<double>(run.inserted()) * m *
-                        (0.5 * c.u0 * c.u0 + c.gravity * run.derived().height);
-  EXPECT_LE(max_ke, 1.001 * budget) << "mu=" << mu << " Ad=" << ad;
-  for (const auto& p : run.engine().positions()) EXPECT_GT(p[2], 0) << "mu=" << mu << " Ad=" << ad;
-}
-}  // namespace
+#include "stability_case.h"
 
 TEST(Stability, CornersOfTheSweep) {
   for (double mu : {1e-5, 10.0})
-    for (double ad : {0.05, 50.0}) stability_case(mu, ad, 10000);
-}
-
-TEST(StabilityLong, FullSweepMuAndAd) {
-  for (double mu : {1e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0, 10.0})
-    for (double ad : {0.05, 0.5, 1.0, 5.0, 8.0, 20.0, 50.0}) stability_case(mu, ad, 60000);
+    for (double ad : {0.05, 50.0}) pack::dem::testing::stability_case(mu, ad, 10000);
 }
 
 TEST(EquilibriumDiagram, StaticLinesKnownValues) {

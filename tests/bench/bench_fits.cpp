@@ -12,6 +12,7 @@
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <vector>
 
+#include "fits/dataset.h"
 #include "fits/driver.h"
 #include "fits/models.h"
 #include "fits/synthetic.h"
@@ -109,11 +110,16 @@ int main() {
   std::printf(
       "\n## whole fit set: limits (3 laws) + EOS per Ad (10) + k + g + collapse "
       "(5 curves x 30 points)\n");
-  std::printf("%8s %8s %12s %12s %12s %s\n", "rows", "points", "fits_ms", "g_joint_ms",
-              "per_row_us", "target");
+  std::printf("%8s %8s %10s %12s %12s %12s %s\n", "rows", "points", "read_ms", "fits_ms",
+              "g_joint_ms", "per_row_us", "target");
   for (int rows : {100, 1000, 10000}) {
     const int n_mu = rows / static_cast<int>(ads.size());
-    Dataset d = aggregate(synthetic_rows(truth, ads, log_grid(1e-5, 10, n_mu), 0.003, 0.03, 5));
+    const auto rows_v = synthetic_rows(truth, ads, log_grid(1e-5, 10, n_mu), 0.003, 0.03, 5);
+    const std::string csv = "/tmp/bench_fits_" + std::to_string(::getpid()) + ".csv";
+    write_rows_csv(csv, rows_v, {"bench_fits input"}, true);
+    Dataset d;
+    const double tr = median_ms(3, [&] { d = read_results({csv}, false); });
+    std::remove(csv.c_str());
     DriverOptions o;
     const int reps = rows <= 1000 ? 5 : 3;
     FitReport rep;
@@ -124,9 +130,11 @@ int main() {
     const double tg = median_ms(reps, [&] { run_fits(d, {}, only_g); });
     bool ok = true;
     for (const auto* r : rep.all()) ok = ok && r->converged;
-    std::printf("%8d %8zu %12.1f %12.1f %12.2f %s%s\n", rows, d.points.size(), t, tg,
-                1000.0 * t / rows, rows == 1000 ? (t < 1000 ? "< 1 s: met" : "< 1 s: MISSED") : "",
-                ok ? "" : "  (some fit did not converge)");
+    std::printf(
+        "%8d %8zu %10.1f %12.1f %12.1f %12.2f %s%s\n", rows, d.points.size(), tr, t, tg,
+        1000.0 * (tr + t) / rows,
+        rows == 1000 ? (tr + t < 1000 ? "read+fits < 1 s: met" : "read+fits < 1 s: MISSED") : "",
+        ok ? "" : "  (some fit did not converge)");
   }
 
   // ---- single fits against the peer -----------------------------------------------------

@@ -1,8 +1,9 @@
 // Benchmark: power tessellation + cell volumes, ours (CGAL, blocks) vs the voro++
 // library on the same input in the same run. Prints a table of wall time, peak RSS and
 // speed ratios. Each case runs in a forked child so that peak RSS (ru_maxrss) of one
-// case does not pollute the next; the input is generated inside the child, and the RSS
-// just before the tessellation call is subtracted to give bytes per particle.
+// case does not pollute the next; the input is generated once in the parent (the child
+// inherits it), and the RSS just before the tessellation call is subtracted to give
+// bytes per particle.
 //
 // Usage: bench_tessellation [max_N] (default 1000000; e.g. 100000 for a quick run)
 #include <sys/resource.h>
@@ -47,19 +48,18 @@ Snapshot make_input(const std::string& kind, std::size_t n) {
 }
 
 /// Runs one case in a child; returns its result and peak RSS (kB).
-bool run_case(const std::string& kind, std::size_t n, const std::string& tool, int threads,
-              Result& res, double& peak_kb) {
+bool run_case(const Snapshot& s, const std::string& tool, int threads, Result& res,
+              double& peak_kb) {
   int fd[2];
   if (pipe(fd) != 0) return false;
   pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
-    Snapshot s = make_input(kind, n);
     Result r;
     r.rss_before_kb = current_rss_kb();
     {
       struct rusage self {};
-      getrusage(RUSAGE_SELF, &self);  // CPU spent generating the input, subtracted below
+      getrusage(RUSAGE_SELF, &self);  // CPU of the child so far (~0 after fork)
       r.cpu_seconds = double(self.ru_utime.tv_sec) + 1e-6 * double(self.ru_utime.tv_usec) +
                       double(self.ru_stime.tv_sec) + 1e-6 * double(self.ru_stime.tv_usec);
     }
@@ -116,12 +116,13 @@ int main(int argc, char** argv) {
               "thr", "wall_s", "cpu_s", "peakRSS_MB", "B/particle", "speed", "cpu_speed", "blocks",
               "repaired", "vol_err");
   for (const Input& in : inputs) {
+    const Snapshot s = make_input(in.kind, in.n);
     double t_ref = 0, c_ref = 0;
     for (const auto& [tool, threads] :
          std::vector<std::pair<std::string, int>>{{"voro++", 1}, {"ours", 1}, {"ours", 2}}) {
       Result r;
       double peak = 0;
-      if (!run_case(in.kind, in.n, tool, threads, r, peak)) {
+      if (!run_case(s, tool, threads, r, peak)) {
         std::printf("%-5s %8zu %-7s %3d   FAILED\n", in.kind.c_str(), in.n, tool.c_str(), threads);
         continue;
       }

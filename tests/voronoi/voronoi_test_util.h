@@ -83,8 +83,12 @@ inline Snapshot rsa(std::size_t n, double rmin, double rmax, double phi, std::ui
         for (int dk = -1; dk <= 1 && ok; ++dk)
           for (std::uint32_t q : cell(ci + di, cj + dj, ck + dk)) {
             Vec3 d = pos[q] - x;
-            for (int a = 0; a < 3; ++a) d[a] -= L * std::round(d[a] / L);
-            if (d.norm() < rad[p] + rad[q]) {
+            for (int a = 0; a < 3; ++a) {  // minimum image (cheaper than round())
+              if (d[a] > 0.5 * L) d[a] -= L;
+              else if (d[a] < -0.5 * L) d[a] += L;
+            }
+            const double sum = rad[p] + rad[q];
+            if (d.squaredNorm() < sum * sum) {
               ok = false;
               break;
             }

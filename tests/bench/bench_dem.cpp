@@ -255,24 +255,31 @@ struct Packing {
 Packing measure(const Deposition& run) {
   const auto& x = run.engine().positions();
   const auto& r = run.engine().radii();
+  // Spheres still in flight (no contact at all) are not part of the packing: the top is
+  // the highest sphere that touches something.
+  const auto contacts = run.engine().contacts();
+  std::vector<int> in(x.size(), 0), z(x.size(), 0), touching(x.size(), 0);
+  for (const auto& c : contacts) {
+    touching[c.i] = 1;
+    if (c.j >= 0) {
+      touching[c.j] = 1;
+      ++z[c.i];
+      ++z[c.j];
+    }
+  }
   double top = 0;
-  for (const auto& p : x) top = std::max(top, p[2]);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (touching[i]) top = std::max(top, x[i][2]);
   const double rp = run.config().r_p, lo = 4 * rp, hi = top - 4 * rp;
   Packing p;
   if (hi <= lo) return p;
-  std::vector<int> in(x.size(), 0), z(x.size(), 0);
   double vol = 0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (x[i][2] >= lo && x[i][2] < hi) {
+    if (touching[i] && x[i][2] >= lo && x[i][2] < hi) {
       in[i] = 1;
       vol += 4.0 / 3.0 * std::acos(-1.0) * r[i] * r[i] * r[i];
       ++count;
-    }
-  for (const auto& c : run.engine().contacts())
-    if (c.j >= 0) {
-      ++z[c.i];
-      ++z[c.j];
     }
   double zs = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
@@ -284,13 +291,13 @@ Packing measure(const Deposition& run) {
 }
 
 void error_study(std::int64_t n, int seeds) {
-  std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = 8, mu_f = 0.3, %d seeds)\n",
+  std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = 8, mu_f = 0.3, e = 0.3, %d seeds; bulk slab 4 r_p above the floor to 4 r_p below the highest touching sphere)\n",
               static_cast<long long>(n), seeds);
   std::printf("| E (Pa) | a0/r_p | dt / t_R | phi mean | phi sd | Z mean | Z sd | CPU s per run | stopped at rest |\n|---|---|---|---|---|---|---|---|---|\n");
   struct Setting {
     double e, dt_r;
   };
-  for (const Setting st : {Setting{1e9, 0.1}, Setting{0, 0.1}, Setting{0, 0.2}, Setting{1e8, 0.1}, Setting{3e7, 0.1}}) {
+  for (const Setting st : {Setting{0, 0.1}, Setting{0, 0.2}, Setting{1e8, 0.1}, Setting{3e7, 0.1}, Setting{1e9, 0.1}}) {
     std::vector<double> phi, z;
     double cpu = 0, a0 = 0;
     int rest = 0;
@@ -299,11 +306,12 @@ void error_study(std::int64_t n, int seeds) {
       c.n = n;
       c.ad = 8.0;
       c.mu = 0.3;
+      c.restitution = 0.3;  // captures on the pile (at e = 0.7 spheres keep bouncing)
       c.seed = static_cast<std::uint64_t>(s + 1);
       if (st.e > 0) c.youngs_modulus = st.e;
       c.dt_rayleigh = st.dt_r;
       const Derived d0 = derive(c);
-      c.max_time = n * d0.interval + 3e-3;
+      c.max_time = n * d0.interval + 4e-3;
       Deposition run(c);
       const double c0 = cpu_self();
       run.run([](const Deposition&) {});

@@ -155,7 +155,9 @@ TEST(Deposition, BitIdenticalOnOneAndTwoThreads) {
     run.advance(3000);
     pos[t] = run.engine().positions();
     vel[t] = run.engine().angular_velocities();
-    if (t == 0) EXPECT_GE(run.engine().contacts().size(), 2u);
+    if (t == 0) {
+      EXPECT_GE(run.engine().contacts().size(), 2u);
+    }
   }
   ASSERT_EQ(pos[0].size(), pos[1].size());
   for (std::size_t i = 0; i < pos[0].size(); ++i) {

@@ -246,7 +246,7 @@ void bench_throughput(const std::string& root, std::int64_t steps, std::int64_t 
   }
 }
 
-// Bulk packing fraction (centres in a slab 4 r_p above the floor and 4 r_p below the
+// Bulk packing fraction (centres in a slab 2 r_p above the floor and 2 r_p below the
 // highest centre, volume of those spheres / slab volume) and mean contact number Z over
 // the same spheres (every contact of the DEM list counts, floor contacts excluded).
 struct Packing {
@@ -270,7 +270,7 @@ Packing measure(const Deposition& run) {
   double top = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
     if (touching[i]) top = std::max(top, x[i][2]);
-  const double rp = run.config().r_p, lo = 4 * rp, hi = top - 4 * rp;
+  const double rp = run.config().r_p, lo = 2 * rp, hi = top - 2 * rp;
   Packing p;
   if (hi <= lo) return p;
   double vol = 0;
@@ -291,7 +291,7 @@ Packing measure(const Deposition& run) {
 }
 
 void error_study(std::int64_t n, int seeds) {
-  std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = 8, mu_f = 0.3, e = 0.3, %d seeds; bulk slab 4 r_p above the floor to 4 r_p below the highest touching sphere)\n",
+  std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = 8, mu_f = 0.3, e = 0.3, %d seeds; bulk slab 2 r_p above the floor to 2 r_p below the highest touching sphere)\n",
               static_cast<long long>(n), seeds);
   std::printf("| E (Pa) | a0/r_p | dt / t_R | phi mean | phi sd | Z mean | Z sd | CPU s per run | stopped at rest |\n|---|---|---|---|---|---|---|---|---|\n");
   struct Setting {

@@ -1,7 +1,9 @@
 // Test inputs for the tessellation tests and benchmark: lattices, random packings, and
 // the voro++ library as an independent reference (radical cells, container_periodic_poly).
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -64,6 +66,9 @@ inline Snapshot rsa(std::size_t n, double rmin, double rmax, double phi, std::ui
     r = rmin + (rmax - rmin) * U(rng);
     vol += 4.0 / 3.0 * M_PI * r * r * r;
   }
+  // Largest first: placing big spheres late makes RSA jam below phi (measured: 1e5 spheres
+  // took 25x longer than 1e4 in random order); the output order is shuffled afterwards.
+  std::sort(rad.begin(), rad.end(), std::greater<double>());
   const double L = std::cbrt(vol / phi);
   const int nc = std::max(1, int(L / (2 * rmax)));
   const double w = L / nc;
@@ -98,6 +103,17 @@ inline Snapshot rsa(std::size_t n, double rmin, double rmax, double phi, std::ui
     pos.push_back(x);
     ++p;
   }
+  std::vector<std::size_t> perm(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = i;
+  std::shuffle(perm.begin(), perm.end(), rng);
+  std::vector<Vec3> pos2(n);
+  std::vector<double> rad2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pos2[i] = pos[perm[i]];
+    rad2[i] = rad[perm[i]];
+  }
+  pos.swap(pos2);
+  rad.swap(rad2);
   Box box;
   box.lo = {0, 0, 0};
   box.hi = {L, L, L};

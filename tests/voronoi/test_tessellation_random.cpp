@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 
 #include <Eigen/Geometry>
 
@@ -268,6 +269,50 @@ TEST(TessellationRandom, VolumesOnlyPathMatchesFullPath) {
   EXPECT_GT(a.n_clipped, 0u);
   EXPECT_EQ(a.n_centre_outside, b.n_centre_outside);
   EXPECT_EQ(a.volume_sum_error, b.volume_sum_error);
+}
+
+}  // namespace
+}  // namespace pack::voronoi
+
+namespace pack::voronoi {
+namespace {
+
+// Stress: radii spread over two decades (many hidden points and centres outside their
+// cells), small blocks, two threads, every combination of open axes. The invariant checks
+// inside tessellate() (volume sum, symmetric faces with equal areas) would throw.
+TEST(TessellationStress, WideRadiiAnyOpenAxesSmallBlocks) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> U(0, 1);
+  Snapshot s = testutil::random_overlapping(4000, 0.5, 0.5, 15.0, 22);
+  for (auto& r : s.radius) r = 0.02 * std::pow(100.0, U(rng));  // 0.02 .. 2
+  for (int mask = 0; mask < 8; ++mask) {
+    SCOPED_TRACE(mask);
+    Snapshot t = s;
+    for (int a = 0; a < 3; ++a) t.box.periodic[a] = !(mask & (1 << a));
+    TessellationOptions opt;
+    opt.block_points = 300;
+    opt.threads = 2;
+    const Tessellation c = tessellate(t, opt);
+    EXPECT_LE(c.volume_sum_error, 1e-10);
+    EXPECT_GT(c.n_empty, 0u);
+    EXPECT_GT(c.n_centre_outside, 0u);
+    if (mask) {
+      EXPECT_GT(c.n_clipped, 0u);
+    }
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(c.volume[i]));
+      ASSERT_GE(c.volume[i], 0.0);
+      if (c.status[i] & kCellEmpty) {
+        ASSERT_EQ(c.n_faces(i), 0u);
+      }
+      for (std::uint32_t f = c.face_offset[i]; f < c.face_offset[i + 1]; ++f) {
+        const Face& F = c.faces[f];
+        if (F.neighbour >= 0) continue;
+        const int code = int(kWallFace - F.neighbour), axis = code / 2;
+        ASSERT_TRUE(axis >= 0 && axis < 3 && !t.box.periodic[axis]) << F.neighbour;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -136,6 +136,9 @@ Snapshot Deposition::snapshot() const {
   s.set_meta("deferred_insertions", static_cast<double>(deferred_));
   s.set_meta("steps", static_cast<double>(e.steps()));
   s.set_meta("simulated_time", e.time());
+  // The engine sets every ContactFlag itself, so analyses may trust the flags instead of
+  // recomputing thresholds (and learn the rolling/twisting fractions).
+  s.set_meta("contact_flags", std::string("present"));
   s.source = "dem-pack";
   return s;
 }

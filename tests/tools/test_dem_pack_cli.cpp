@@ -1,0 +1,69 @@
+// dem-pack end to end, and the whole chain dem-pack -> voro-analyze -> results row:
+// options with units, derived Ad, refusals before the run, nothing lost on failure.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_helpers.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kTiny = " --n 20 --Ad 8 --mu 0.1 --e 0.1 --H 20 --interval 2e-6 --seed 3";
+}
+
+TEST(DemPackCli, HelpExplainsEveryOptionWithUnits) {
+  auto r = run_command(tool_path("dem-pack") + " --help");
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* o : {"--n", "--r_p", "--rho_p", "--U0", "--H", "--L", "--E", "--nu", "--w", "--Ad", "--mu",
+                        "--e", "--dt", "--seed", "--out", "--dump", "--checkpoint", "--resume", "--emit-lammps",
+                        "--equilibrium-diagram", "--max_steps", "--rest_speed", "--threads", "--force"})
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+  for (const char* unit : {"[m;", "[kg/m^3;", "[m/s;", "[Pa;", "[J/m^2;", "[s;"})
+    EXPECT_NE(r.out.find(unit), std::string::npos) << unit;
+  r = run_command(tool_path("dem-pack") + " --version");
+  EXPECT_EQ(r.exit_code, 0);
+}
+
+TEST(DemPackCli, AdDerivesWAndSaysSoAndReportsContactSize) {
+  auto r = run_command(tool_path("dem-pack") + " --Ad 8 --mu 0.01 --dry-run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Ad = w / (2 rho_p U0^2 R), R = r_p/2: w = 8 * 2 * 2500 * 0.25 * 2.5e-6 = 0.025 J/m^2.
+  EXPECT_NE(r.err.find("w = 0.025 J/m^2 derived from Ad = 8"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a0/r_p"), std::string::npos);
+}
+
+TEST(DemPackCli, RefusesBadParametersBeforeTheRun) {
+  auto r = run_command(tool_path("dem-pack") + " --mu -1 --dry-run");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("--mu"), std::string::npos) << r.err;
+  r = run_command(tool_path("dem-pack") + " --dt 1e-6 --dry-run");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("too large"), std::string::npos) << r.err;
+  r = run_command(tool_path("dem-pack") + " --Ad 8 --w 0.03 --dry-run");
+  EXPECT_EQ(r.exit_code, 3);
+  r = run_command(tool_path("dem-pack") + " --no-such-option");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(DemPackCli, ChainToVoroAnalyzeResultsRow) {
+  const std::string dir = fresh_temp_dir("chain");
+  auto r = run_command(tool_path("dem-pack") + kTiny + " -q -o " + dir + "/p.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // An existing output is kept unless --force.
+  const std::string before = read_text(dir + "/p.h5");
+  r = run_command(tool_path("dem-pack") + kTiny + " -q -o " + dir + "/p.h5");
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_EQ(read_text(dir + "/p.h5"), before);
+  // voro-analyze reads the DEM's own contact list and its metadata.
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/p.h5 -q --json --results " + dir + "/results.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"Z_criterion\": \"snapshot\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"Ad\": 8,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"mu_f\": 0.1,"), std::string::npos);
+  EXPECT_NE(r.out.find("\"isostaticity\""), std::string::npos);  // the DEM snapshot carries forces
+  const std::string row = read_text(dir + "/results.csv");
+  EXPECT_NE(row.find("p.h5,0,"), std::string::npos) << row;
+  EXPECT_NE(row.find(",8,0.1,"), std::string::npos) << row;
+  fs::remove_all(dir);
+}

@@ -14,10 +14,11 @@
 //    out: every left-out point q lies outside the block + margin, at distance >= D(c), so
 //    |c - q|^2 - w_q >= D^2 - w_max; D^2 >= R2 + w_max proves the tetrahedron is one of
 //    the global regular triangulation, and a closed star of such tetrahedra is the exact
-//    cell. Cells failing the test are recomputed alone with a growing margin.
+//    cell. Cells failing the test are recomputed (grouped) with a growing margin.
 // 4. Faces are dual to Delaunay edges: the polygon of power vertices around edge (i, j).
-//    Volume = sum over faces of the fan of tetrahedra from the centre (signed, so it also
-//    holds when the centre is outside its cell).
+//    Their vector areas are summed from the facets of the star; volume = sum over faces
+//    of (1/3) h_ij (A . n_ij), signed, so it also holds when the centre is outside its
+//    cell. Degenerate (near zero-area) faces are dropped symmetrically.
 #include "voronoi/tessellation.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

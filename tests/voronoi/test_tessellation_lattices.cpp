@@ -186,6 +186,30 @@ TEST(TessellationInput, CentreOnAnOpenWallIsRejected) {
   }
 }
 
+// One particle in a periodic box: its cell is the whole box, bounded by its own images
+// (6 faces, each with neighbour = itself; the 12 + 8 degenerate ones are dropped).
+TEST(TessellationLattice, SingleParticleCellIsTheBox) {
+  Snapshot s = sc(1);
+  s.box.hi = {1.0, 1.5, 2.0};
+  s.position[0] = Vec3(0.3, 0.7, 1.1);
+  const Tessellation t = tessellate(s);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t.volume[0], 3.0, 1e-12);
+  ASSERT_EQ(t.n_faces(0), 6u);
+  for (const Face& f : t.faces) {
+    EXPECT_EQ(f.neighbour, 0);
+    EXPECT_TRUE(std::abs(f.distance - 0.5) < 1e-12 || std::abs(f.distance - 0.75) < 1e-12 ||
+                std::abs(f.distance - 1.0) < 1e-12)
+        << f.distance;
+  }
+  // Open z: the cell is still the box, with two wall faces.
+  s.box.periodic[2] = false;
+  const Tessellation c = tessellate(s);
+  EXPECT_NEAR(c.volume[0], 3.0, 1e-12);
+  EXPECT_EQ(c.status[0], kCellClipped);
+  EXPECT_EQ(c.n_faces(0), 6u);
+}
+
 TEST(TessellationInput, EmptySnapshotGivesEmptyTessellation) {
   Snapshot s;
   const Tessellation t = tessellate(s);

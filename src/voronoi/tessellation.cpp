@@ -88,9 +88,13 @@ constexpr double kMarginSpacings = 2.0;
 /// Growth factor of the margin when a cell fails the margin test.
 constexpr double kMarginGrowth = 1.6;
 constexpr int kMaxMarginSteps = 40;
-/// Default number of particles owned by one block: bounds the memory of one
-/// triangulation (~0.7 kB per vertex) while keeping the ghost overhead moderate.
-constexpr std::size_t kDefaultBlockPoints = 60000;
+/// Default number of particles owned by one block: N/8 clamped to [60000, 150000].
+/// Larger blocks carry fewer ghosts (1e6 random spheres: 1.50 inserted points per
+/// particle with 55000-particle blocks, 1.37 with 125000, 8 % less wall time); the cap
+/// bounds the memory of one triangulation (~1 kB per vertex, so ~0.2 GB per thread).
+/// The floor keeps >= 2 blocks from 1.2e5 particles down to ~1e5 for two threads.
+constexpr std::size_t kMinBlockPoints = 60000;
+constexpr std::size_t kMaxBlockPoints = 150000;
 
 /// Everything shared read-only by the blocks.
 struct Prepared {
@@ -643,7 +647,8 @@ Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
   std::vector<std::uint32_t>().swap(bin_of_p);
 
   // Blocks: split the longest block side until blocks hold ~block_points particles.
-  const std::size_t target = opt.block_points ? opt.block_points : kDefaultBlockPoints;
+  const std::size_t target =
+      opt.block_points ? opt.block_points : std::clamp(n / 8, kMinBlockPoints, kMaxBlockPoints);
   std::array<int, 3> nblk{1, 1, 1};
   while (double(n) / (double(nblk[0]) * nblk[1] * nblk[2]) > double(target)) {
     int a = 0;

@@ -37,7 +37,7 @@ struct DemConfig {
   // Contact parts (registry keywords) and parameters.
   std::string normal = "jkr", damping = "tsuji", sliding = "mindlin", rolling = "sds",
               twisting = "marshall";
-  double restitution = 0.7;       // e of a Hertz impact (damping tsuji)
+  double restitution = 0.3;       // e of a Hertz impact (damping tsuji); see config.cpp
   double mu = 0.3;                // mu_f
   double xi_crit = 2e-9;          // critical rolling displacement (m)
   // Floor: same law; its own values if set (negative: same as the particles).

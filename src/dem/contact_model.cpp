@@ -217,8 +217,8 @@ struct RegistryRow {
   std::function<std::unique_ptr<Part>(const ParamMap&)> factory;
 };
 
-// Defaults: w = 0.03 J/m^2 (silica, PHYSICS.md), e = 0.7 (typical of glass/silica
-// microsphere impacts well above the sticking speed), mu = 0.3 (silica on silica),
+// Defaults: w = 0.03 J/m^2 (silica, PHYSICS.md), e = 0.3 (so that deposited spheres are
+// captured on the pile; see the 'e' key in config.cpp), mu = 0.3 (silica on silica),
 // xi_crit = 2 nm (Heim et al. 1999 measured a few nm for silica microspheres;
 // Dominik & Tielens 1995 bound 0.2 nm <= xi_crit <= a0/12).
 const std::vector<RegistryRow>& registry() {
@@ -227,8 +227,8 @@ const std::vector<RegistryRow>& registry() {
        [](const ParamMap& p) { return std::make_unique<NormalJkr>(get(p, "w", 0.03)); }},
       {Mechanism::Normal, "hertz", "no parameters (JKR with w = 0)",
        [](const ParamMap&) { return std::make_unique<NormalHertz>(); }},
-      {Mechanism::Damping, "tsuji", "e = restitution of a Hertz impact (default 0.7)",
-       [](const ParamMap& p) { return std::make_unique<DampingTsuji>(get(p, "e", 0.7)); }},
+      {Mechanism::Damping, "tsuji", "e = restitution of a Hertz impact (default 0.3)",
+       [](const ParamMap& p) { return std::make_unique<DampingTsuji>(get(p, "e", 0.3)); }},
       {Mechanism::Damping, "none", "undamped",
        [](const ParamMap&) { return std::make_unique<NonePart>(Mechanism::Damping); }},
       {Mechanism::Sliding, "mindlin", "mu = friction coefficient mu_f (default 0.3)",

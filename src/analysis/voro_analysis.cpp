@@ -60,7 +60,28 @@ FrameResult analyze(const Snapshot& s, const AnalysisOptions& opt) {
     // Face polygons cost about as much again as the cells: only for the exact omega_s.
     to.polygons = opt.what.omega_s && opt.structure.omega.method == voronoi::OmegaSMethod::Exact;
     auto t0 = std::chrono::steady_clock::now();
-    r.cells = voronoi::tessellate(s, to);
+    r.tessellation_z_hi = s.box.hi[2];
+    double top = -INFINITY, rsum = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      top = std::max(top, s.position[k][2] + s.radius[k]);
+      rsum += s.radius[k];
+    }
+    const double lowered =
+        s.size() ? top + opt.top_wall_radii * rsum / static_cast<double>(s.size()) : INFINITY;
+    if (!s.box.periodic[2] && opt.top_wall_radii >= 0 && lowered < s.box.hi[2]) {
+      // Same particles, lower open wall (see AnalysisOptions::top_wall_radii).
+      Snapshot low;
+      low.id = s.id;
+      low.position = s.position;
+      low.radius = s.radius;
+      low.box = s.box;
+      low.box.hi[2] = lowered;
+      low.source = s.source;
+      r.tessellation_z_hi = lowered;
+      r.cells = voronoi::tessellate(low, to);
+    } else {
+      r.cells = voronoi::tessellate(s, to);
+    }
     r.tessellation_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.has_cells = true;
@@ -154,6 +175,7 @@ std::vector<SummaryField> summary_fields(const Snapshot& s, const FrameResult& r
     number("n_clipped", num(c.n_clipped));
     number("n_unbounded", num(c.n_unbounded));
     number("n_centre_outside", num(c.n_centre_outside));
+    number("tessellation_z_hi", num(r.tessellation_z_hi), "length");
     number("volume_sum_error", num(r.cells.volume_sum_error));
     number("tessellation_seconds", num(r.tessellation_seconds), "s");
   }
@@ -212,6 +234,9 @@ std::string summary_text(const Snapshot& s, const FrameResult& r) {
     o << "faces      mean " << short_num(c.mean_faces) << "\n";
     o << "cells      " << c.n_empty << " empty, " << c.n_clipped << " clipped, " << c.n_unbounded
       << " unbounded, " << c.n_centre_outside << " centre outside (in region)\n";
+    if (r.tessellation_z_hi != s.box.hi[2])
+      o << "cells box  upper z wall lowered to " << short_num(r.tessellation_z_hi) << " (snapshot: "
+        << short_num(s.box.hi[2]) << "; --top-wall): only cells flagged clipped/unbounded change\n";
     if (r.cells.volume_sum_error >= 0)
       o << "check      |sum W - box volume| / box volume = " << short_num(r.cells.volume_sum_error) << "\n";
     o << "time       tessellation " << short_num(r.tessellation_seconds) << " s\n";

@@ -35,6 +35,13 @@ struct AnalysisOptions {
   Quantities what;
   voronoi::OpenBoundary open = voronoi::OpenBoundary::Clip;
   int threads = 1;
+  /// Along an open z axis, tessellate in a box whose upper wall sits this many mean radii
+  /// above the highest particle top (if that is below the snapshot's wall); negative = keep
+  /// the snapshot's box. Cells that do not reach the wall are identical either way (a cell
+  /// inside the lower box is not clipped by it); the ones that do are flagged clipped or
+  /// unbounded either way. A deposit under a tall empty box otherwise costs ~100x more:
+  /// the cells of its surface reach the far wall and need periodic images far along x, y.
+  double top_wall_radii = 4;
   /// Contacts, force balance and omega_s settings; its on/off switches are set from `what`.
   structure::StructureOptions structure;
 };
@@ -49,6 +56,7 @@ struct FrameResult {
   voronoi::Tessellation cells;
   voronoi::CellStatistics cell_stats;
   double tessellation_seconds = 0;
+  double tessellation_z_hi = 0;  // upper z bound of the box that was tessellated
   bool has_structure = false;
   structure::StructureResult structure;
   std::vector<std::string> warnings;

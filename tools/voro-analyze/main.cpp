@@ -6,6 +6,7 @@
 #include <boost/program_options.hpp>
 #include <boost/version.hpp>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::string region, compute, open = "clip", output, format, neighbours, summary, results;
   std::string contacts = "auto", omega_method = "exact", omega_grid, omega_dirs = "fibonacci", omega_table;
-  std::string thresholds = "auto";
+  std::string thresholds = "auto", top_wall = "4";
   long frame = -1, timestep = 0;
   double bulk = -1, contact_tol = 0, threshold_tol = 1e-3;
   int threads = 1, rattlers = 0;
@@ -112,6 +113,11 @@ int main(int argc, char** argv) {
     ("open", po::value(&open)->default_value("clip"),
         "cells unbounded along an open axis: clip (clip to the box, flagged 'clipped') or mark "
         "(volume +inf, flagged 'unbounded', left out of averages)")
+    ("top-wall", po::value(&top_wall)->default_value("4"),
+        "along an open z axis, tessellate with the upper wall this many mean radii above the "
+        "highest particle top (when below the snapshot's wall), or 'box' to keep the "
+        "snapshot's wall; only cells that reach the wall (flagged clipped/unbounded) differ, "
+        "and a deposit under a tall empty box runs ~100x faster [mean radii]")
     ("threads", po::value(&threads)->default_value(1),
         "worker threads: several frames/files are analysed in parallel, a single frame uses "
         "them inside the tessellation and omega_s (results identical for any count)")
@@ -169,6 +175,18 @@ int main(int argc, char** argv) {
     else if (open == "mark") ao.open = voronoi::OpenBoundary::Mark;
     else throw InputError("--open: expected clip or mark, found '" + open + "'");
     if (!region.empty()) parse_z_range(region, "--region", ao.region);
+    if (top_wall == "box") {
+      ao.top_wall_radii = -1;
+    } else {
+      std::size_t used = 0;
+      try {
+        ao.top_wall_radii = std::stod(top_wall, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != top_wall.size() || !(ao.top_wall_radii >= 0) || !std::isfinite(ao.top_wall_radii))
+        throw InputError("--top-wall: expected a non-negative number of mean radii or 'box', found '" + top_wall + "'");
+    }
     auto& so = ao.structure;
     if (contacts == "auto") so.contact.source = contacts::ContactSource::Auto;
     else if (contacts == "snapshot") so.contact.source = contacts::ContactSource::Snapshot;

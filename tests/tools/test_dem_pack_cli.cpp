@@ -67,3 +67,36 @@ TEST(DemPackCli, ChainToVoroAnalyzeResultsRow) {
   EXPECT_NE(row.find(",8,0.1,"), std::string::npos) << row;
   fs::remove_all(dir);
 }
+
+TEST(DemPackCli, LammpsDumpPlusContactFileGivesTheSameStructureAsH5md) {
+  // The LAMMPS route (a text dump and a pair/local-style contact file, joined by ids)
+  // must give the same Z and force-balance counts as our H5MD snapshot of the same state.
+  const std::string dir = fresh_temp_dir("contactfile");
+  auto r = run_command(tool_path("dem-pack") + kTiny + " -q -o " + dir + "/p.h5 --dump " + dir + "/p.dump --contacts " +
+                       dir + "/p.contacts");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string opts = " -q --compute contacts,forces --json --thresholds flags";
+  auto h5 = run_command(tool_path("voro-analyze") + " " + dir + "/p.h5" + opts);
+  auto dump = run_command(tool_path("voro-analyze") + " " + dir + "/p.dump" + opts + " --contact-file " + dir +
+                          "/p.contacts");
+  ASSERT_EQ(h5.exit_code, 0) << h5.err;
+  ASSERT_EQ(dump.exit_code, 0) << dump.err;
+  for (const char* key : {"\"Z\": ", "\"N_n\": ", "\"N_t\": ", "\"N_T\": ", "\"isostaticity\": "}) {
+    const auto a = h5.out.find(key), b = dump.out.find(key);
+    ASSERT_NE(a, std::string::npos) << key << h5.out;
+    ASSERT_NE(b, std::string::npos) << key << dump.out;
+    EXPECT_EQ(h5.out.substr(a, h5.out.find(',', a) - a), dump.out.substr(b, dump.out.find(',', b) - b));
+  }
+  // Without the contact file the dump has no forces: counts are skipped, Z is geometric.
+  auto bare = run_command(tool_path("voro-analyze") + " " + dir + "/p.dump -q --compute contacts --json");
+  ASSERT_EQ(bare.exit_code, 0) << bare.err;
+  EXPECT_NE(bare.out.find("geometric"), std::string::npos);
+  // A contact file for another state (unknown ids) is refused with its line.
+  write_text(dir + "/bad.contacts", "ITEM: TIMESTEP\n" + std::string("0\n") +
+                                        "ITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp ff\n0 1\n0 1\n0 1\n"
+                                        "ITEM: ENTRIES id1 id2\n999 1\n");
+  auto bad = run_command(tool_path("voro-analyze") + " " + dir + "/p.dump -q --contact-file " + dir + "/bad.contacts");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("bad.contacts"), std::string::npos) << bad.err;
+  fs::remove_all(dir);
+}

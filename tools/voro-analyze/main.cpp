@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::string region, compute, open = "clip", output, format, neighbours, summary, results;
   std::string contacts = "auto", omega_method = "exact", omega_grid, omega_dirs = "fibonacci", omega_table;
-  std::string thresholds = "auto", top_wall = "4";
+  std::string thresholds = "auto", top_wall = "4", contact_file;
+  double mu_f_opt = -1, w_opt = -1;
   long frame = -1, timestep = 0;
   double bulk = -1, contact_tol = 0, threshold_tol = 1e-3;
   int threads = 1, rattlers = 0;
@@ -87,6 +88,15 @@ int main(int argc, char** argv) {
     ("contacts", po::value(&contacts)->default_value("auto"),
         "contact criterion: auto (the snapshot's own contact list when it has one, else "
         "geometric), snapshot (insist on the list), geometric (r_ij <= R_i + R_j + tol)")
+    ("contact-file", po::value(&contact_file),
+        "contact list with forces and torques for a LAMMPS dump, joined by particle ids and "
+        "timestep: a dump local / pair-local style file with columns id1 id2 [fnx fny fnz ftx "
+        "fty ftz mrx mry mrz mtx mty mtz overlap contact_radius flags] (dem-pack --contacts "
+        "writes it; forces N, torques N m)")
+    ("mu_f", po::value(&mu_f_opt), "friction coefficient for recomputed sliding thresholds, "
+                                   "when the snapshot's metadata has none (dimensionless)")
+    ("w", po::value(&w_opt), "work of adhesion for recomputed thresholds (F_C = 3/2 pi w R), "
+                             "when the metadata has none [J/m^2]")
     ("contact-tol", po::value(&contact_tol)->default_value(pack::tol::kDefaultContactTolRadii),
         "geometric contact tolerance tol, in units of the smaller radius of the pair")
     ("rattlers", po::value(&rattlers)->default_value(0),
@@ -203,6 +213,14 @@ int main(int argc, char** argv) {
     if (!(threshold_tol >= 0 && threshold_tol < 1))
       throw InputError("--threshold-tol: expected a number in [0, 1), found " + std::to_string(threshold_tol));
     so.balance.threshold_tol = threshold_tol;
+    if (vm.count("mu_f")) {
+      if (!(mu_f_opt >= 0) || !std::isfinite(mu_f_opt)) throw InputError("--mu_f: expected a finite number >= 0");
+      so.balance.mu_f = mu_f_opt;
+    }
+    if (vm.count("w")) {
+      if (!(w_opt >= 0) || !std::isfinite(w_opt)) throw InputError("--w: expected a finite number >= 0 (J/m^2)");
+      so.balance.work_of_adhesion = w_opt;
+    }
     if (omega_method == "exact") so.omega.method = voronoi::OmegaSMethod::Exact;
     else if (omega_method == "sampled") so.omega.method = voronoi::OmegaSMethod::Sampled;
     else throw InputError("--omega-s: expected exact or sampled, found '" + omega_method + "'");
@@ -242,6 +260,7 @@ int main(int argc, char** argv) {
     for (const auto& path : inputs) {
       std::vector<Snapshot> frames = io::read_snapshots(path, sel);
       for (auto& f : frames) {
+        if (!contact_file.empty()) io::read_lammps_contacts(contact_file, f);
         Item it{path, std::move(f), 0};
         // The readers name the frame in `source` as "<path> frame <k>".
         auto pos = it.snapshot.source.rfind(" frame ");

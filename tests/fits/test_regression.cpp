@@ -47,8 +47,9 @@ TEST(Regression, SampleDataParametersAndErrors) {
       EXPECT_EQ(g.rows[row][*g.column("parameter")], name);
       const double v = g.number(row, *g.column("value"));
       EXPECT_NEAR(p.value, v, kEpsilon * std::abs(v) + 1e-14) << r->fit << " " << name;
-      if (auto e = g.optional_number(row, *g.column("std_error")))
+      if (auto e = g.optional_number(row, *g.column("std_error"))) {
         EXPECT_NEAR(p.std_error, *e, 1e-5 * std::abs(*e) + 1e-14) << r->fit << " " << name;
+      }
       ++row;
     };
     for (const auto& p : r->params) check(p, false);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/command_line.h"
 #include "core/errors.h"
 #include "core/version.h"
 #include "fits/driver.h"
@@ -24,12 +25,6 @@ namespace po = boost::program_options;
 using namespace pack;
 
 namespace {
-
-std::string command_line(int argc, char** argv) {
-  std::string s;
-  for (int k = 0; k < argc; ++k) s += (k ? " " : "") + std::string(argv[k]);
-  return s;
-}
 
 // "a,b" -> two numbers; throws InputError naming the option.
 std::vector<double> numbers(const std::string& text, char sep, const std::string& opt) {

@@ -18,6 +18,7 @@
 
 #include "analysis/voro_analysis.h"
 #include "core/atomic_file.h"
+#include "core/command_line.h"
 #include "core/errors.h"
 #include "core/progress.h"
 #include "core/version.h"
@@ -29,15 +30,6 @@ namespace po = boost::program_options;
 using namespace pack;
 
 namespace {
-
-std::string command_line(int argc, char** argv) {
-  std::string s;
-  for (int k = 0; k < argc; ++k) {
-    if (k) s += ' ';
-    s += argv[k];
-  }
-  return s;
-}
 
 void print_version() {
   std::printf("voro-analyze %s (CGAL %s, HDF5 %d.%d.%d, Boost %d.%d, Eigen %d.%d.%d)\n", PACK_VERSION,

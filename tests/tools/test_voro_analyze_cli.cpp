@@ -204,11 +204,11 @@ TEST(VoroAnalyzeCli, ExactOmegaSMeanEqualsOmegaOnTheLattice) {
 }
 
 TEST(VoroAnalyzeCli, TopWallLoweredOnlyChangesCellsThatReachIt) {
-  // 4x4x4 SC block at the bottom of a box 40 tall, open along z (a deposit under a tall
+  // 4x4x4 SC block at the bottom of a box 20 tall, open along z (a deposit under a tall
   // empty box). Lowering the wall to the top + 4 mean radii (z = 4 + 2) leaves every cell
   // that does not reach it unchanged (volume 1) and only changes the flagged top layer.
   std::ostringstream o;
-  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n64\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 40\n";
+  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n64\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 20\n";
   o << "ITEM: ATOMS id x y z radius\n";
   int id = 1;
   for (int k = 0; k < 4; ++k)
@@ -222,15 +222,15 @@ TEST(VoroAnalyzeCli, TopWallLoweredOnlyChangesCellsThatReachIt) {
   ASSERT_EQ(low.exit_code, 0) << low.err;
   ASSERT_EQ(box.exit_code, 0) << box.err;
   EXPECT_EQ(json_number(low.out, "tessellation_z_hi"), 6);
-  EXPECT_EQ(json_number(box.out, "tessellation_z_hi"), 40);
+  EXPECT_EQ(json_number(box.out, "tessellation_z_hi"), 20);
   // Layers z = 0.5, 1.5, 2.5: unit cubes in both (the bottom one clipped at the floor).
   EXPECT_NEAR(json_number(low.out, "mean_W"), 1.0, 1e-12);
   EXPECT_NEAR(json_number(box.out, "mean_W"), 1.0, 1e-12);
-  // The whole box: the top layer reaches the wall, 6 - 3 = 3 or 40 - 3 = 37 per cell.
+  // The whole box: the top layer reaches the wall, 6 - 3 = 3 or 20 - 3 = 17 per cell.
   low = run_command(base);
   box = run_command(base + " --top-wall box");
   EXPECT_NEAR(json_number(low.out, "mean_W"), (3 * 1.0 + 3.0) / 4, 1e-12);
-  EXPECT_NEAR(json_number(box.out, "mean_W"), (3 * 1.0 + 37.0) / 4, 1e-12);
+  EXPECT_NEAR(json_number(box.out, "mean_W"), (3 * 1.0 + 17.0) / 4, 1e-12);
   EXPECT_EQ(json_number(low.out, "n_clipped"), json_number(box.out, "n_clipped"));
   auto bad = run_command(base + " --top-wall -1");
   EXPECT_EQ(bad.exit_code, 3);

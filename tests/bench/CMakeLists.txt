@@ -3,10 +3,10 @@ add_executable(bench_io bench_io.cpp)
 target_link_libraries(bench_io PRIVATE pack_io ZLIB::ZLIB)
 target_compile_definitions(bench_io PRIVATE PACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PACK_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-# Structure benchmark (structure engineer): omega_s exact vs sampled, Z-only vs full.
+# Structure benchmark: omega_s exact vs sampled, Z-only vs full.
 add_executable(bench_structure bench_structure.cpp)
 target_link_libraries(bench_structure PRIVATE pack_freevolume pack_voronoi pack_contacts)
-# Tessellation benchmark (voronoi engineer): ours vs the voro++ library, time and peak RSS.
+# Tessellation benchmark: ours vs the voro++ library, time and peak RSS.
 add_executable(bench_tessellation bench_tessellation.cpp)
 target_link_libraries(bench_tessellation PRIVATE pack_voronoi pack_voropp_reference)
 # Fit benchmark (fits engineer): whole fit set on 1e2..1e4 rows; Ceres vs Eigen LM.

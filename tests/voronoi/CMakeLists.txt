@@ -9,7 +9,7 @@ target_link_libraries(pack_voropp_reference PUBLIC pack_core ${VOROPP_LIBRARY})
 pack_add_test(test_tessellation_lattices SOURCES test_tessellation_lattices.cpp
   LIBS pack_voronoi pack_voropp_reference)
 
-# Free volume (structure engineer): omega_s kernels on hand-built cells; no CGAL needed.
+# Free volume: omega_s kernels on hand-built cells; no CGAL needed.
 pack_add_test(test_free_volume SOURCES test_free_volume.cpp LIBS pack_freevolume)
 pack_add_test(test_tessellation_random SOURCES test_tessellation_random.cpp
   LIBS pack_voronoi pack_voropp_reference)

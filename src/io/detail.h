@@ -28,6 +28,10 @@ std::vector<std::size_t> resolve_selection(const std::string& path, const FrameS
 /// "0, 100, 200" (or "0, 100, ..., 900, 1000 (11 frames)" for many) for messages.
 std::string describe_timesteps(const std::vector<std::int64_t>& steps);
 
+/// Before any writer starts: every per-particle array of `s` has s.size() entries (the
+/// optional ones may be empty). Throws InputError "path: cannot write: ...".
+void check_sizes_for_write(const std::string& path, const Snapshot& s);
+
 /// Text shown for a found token in messages: truncated and with control bytes escaped.
 std::string quote_found(std::string_view s);
 

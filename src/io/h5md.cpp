@@ -250,17 +250,8 @@ const std::set<std::string>& standard_elements() {
 
 void check_snapshot_for_write(const std::string& path, const Snapshot& s,
                               const std::vector<ExtraColumn>& extra) {
+  detail::check_sizes_for_write(path, s);
   const std::size_t n = s.size();
-  auto bad = [&](const char* what, std::size_t m) {
-    throw InputError(path + ": cannot write: " + what + " has " + std::to_string(m) +
-                     " entries for " + std::to_string(n) + " particles");
-  };
-  if (s.id.size() != n) bad("id", s.id.size());
-  if (s.radius.size() != n) bad("radius", s.radius.size());
-  if (!s.type.empty() && s.type.size() != n) bad("type", s.type.size());
-  if (!s.velocity.empty() && s.velocity.size() != n) bad("velocity", s.velocity.size());
-  if (!s.angular_velocity.empty() && s.angular_velocity.size() != n)
-    bad("angular_velocity", s.angular_velocity.size());
   std::set<std::string> names;
   for (const auto& e : extra) {
     if (e.name.empty() || e.name.find('/') != std::string::npos || e.name == "." ||
@@ -269,7 +260,9 @@ void check_snapshot_for_write(const std::string& path, const Snapshot& s,
     if (standard_elements().count(e.name))
       throw InputError(path + ": extra array '" + e.name + "' clashes with an H5MD element name");
     if (!names.insert(e.name).second) throw InputError(path + ": extra array '" + e.name + "' given twice");
-    if (e.values.size() != n) bad(("extra array '" + e.name + "'").c_str(), e.values.size());
+    if (e.values.size() != n)
+      throw InputError(path + ": cannot write: extra array '" + e.name + "' has " +
+                       std::to_string(e.values.size()) + " entries for " + std::to_string(n) + " particles");
     for (std::size_t k = 0; k < n; ++k)
       if (std::isnan(e.values[k]))  // as for dumps: +-inf allowed, NaN never
         throw InputError(path + ": extra array '" + e.name + "' is NaN for particle id " +

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "io/detail.h"
 #include "io/snapshot_io.h"
 
 namespace pack::io {
@@ -48,19 +49,6 @@ class LineBuffer {
   std::string buf_;
 };
 
-void check_sizes(const std::string& path, const Snapshot& s) {
-  const std::size_t n = s.size();
-  auto bad = [&](const char* what, std::size_t m) {
-    throw InputError(path + ": cannot write: " + what + " has " + std::to_string(m) +
-                     " entries for " + std::to_string(n) + " particles");
-  };
-  if (s.id.size() != n) bad("id", s.id.size());
-  if (s.radius.size() != n) bad("radius", s.radius.size());
-  if (!s.type.empty() && s.type.size() != n) bad("type", s.type.size());
-  if (!s.velocity.empty() && s.velocity.size() != n) bad("velocity", s.velocity.size());
-  if (!s.angular_velocity.empty() && s.angular_velocity.size() != n)
-    bad("angular_velocity", s.angular_velocity.size());
-}
 
 void check_extras(const std::string& path, const Snapshot& s, const std::vector<ExtraColumn>& extra,
                   const std::set<std::string>& reserved) {
@@ -126,9 +114,27 @@ void put_vec(LineBuffer& b, const Vec3& v) {
 
 }  // namespace
 
+namespace detail {
+
+void check_sizes_for_write(const std::string& path, const Snapshot& s) {
+  const std::size_t n = s.size();
+  auto bad = [&](const char* what, std::size_t m) {
+    throw InputError(path + ": cannot write: " + what + " has " + std::to_string(m) +
+                     " entries for " + std::to_string(n) + " particles");
+  };
+  if (s.id.size() != n) bad("id", s.id.size());
+  if (s.radius.size() != n) bad("radius", s.radius.size());
+  if (!s.type.empty() && s.type.size() != n) bad("type", s.type.size());
+  if (!s.velocity.empty() && s.velocity.size() != n) bad("velocity", s.velocity.size());
+  if (!s.angular_velocity.empty() && s.angular_velocity.size() != n)
+    bad("angular_velocity", s.angular_velocity.size());
+}
+
+}  // namespace detail
+
 void write_lammps_dump(const std::string& path, const Snapshot& s,
                        const std::vector<ExtraColumn>& extra, bool overwrite) {
-  check_sizes(path, s);
+  detail::check_sizes_for_write(path, s);
   static const std::set<std::string> kReserved = {
       "id", "type", "x", "y", "z", "xu", "yu", "zu", "xs", "ys", "zs", "xsu", "ysu", "zsu",
       "radius", "diameter", "vx", "vy", "vz", "omegax", "omegay", "omegaz"};
@@ -167,7 +173,7 @@ void write_lammps_dump(const std::string& path, const Snapshot& s,
 }
 
 void write_lammps_contacts(const std::string& path, const Snapshot& s, bool overwrite) {
-  check_sizes(path, s);
+  detail::check_sizes_for_write(path, s);
   if (!s.has_contacts)
     throw InputError(path + ": cannot write contacts: the snapshot has no contact list");
   bool wall = false;

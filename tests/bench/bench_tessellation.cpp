@@ -43,6 +43,10 @@ double current_rss_kb() {
 
 Snapshot make_input(const std::string& kind, std::size_t n) {
   if (kind == "fcc") return testutil::fcc(int(std::lround(std::cbrt(n / 4.0))));
+  // Overlapping polydisperse spheres (Poisson centres, radii 0.5..1.0, nominal phi ~0.3):
+  // the case of the design measurement, where nearly hidden cells are common.
+  if (kind == "overlap")
+    return testutil::random_overlapping(n, 0.5, 1.0, std::cbrt(double(n) * 1.9635 / 0.3), 777);  // mean sphere volume (4/3) pi <r^3> = 1.9635
   // Polydisperse non-overlapping packing (RSA), radii 0.5..1.0, phi = 0.3.
   return testutil::rsa(n, 0.5, 1.0, 0.3, 12345);
 }
@@ -109,6 +113,8 @@ int main(int argc, char** argv) {
   std::vector<Input> inputs = {{"fcc", 4000}};
   for (std::size_t n : {std::size_t(10000), std::size_t(100000), std::size_t(1000000)})
     if (n <= max_n) inputs.push_back({"rsa", n});
+  for (std::size_t n : {std::size_t(100000), std::size_t(1000000)})
+    if (n <= max_n) inputs.push_back({"overlap", n});
   std::printf("# power tessellation + volumes, periodic box; time = wall clock of the call\n");
   std::printf("# cpu_s = user+system CPU of the call; B/particle = (peak RSS - RSS before the\n");
   std::printf("# call) / N; speed = wall(voro++) / wall, cpu_speed = cpu(voro++) / cpu\n");

@@ -49,6 +49,7 @@ struct Snapshot {
   std::vector<Vec3> angular_velocity;  // optional (rad/s)
   Box box;
   std::int64_t step = 0;            // timestep of this frame
+  std::int64_t frame_index = 0;     // 0-based index of this frame in its file
   double time = 0;                  // simulated time (s)
 
   bool has_contacts = false;        // false: no contact list was stored (not "no contacts")

@@ -810,6 +810,7 @@ struct H5Reader {
                  std::vector<ExtraColumn>* extras) const {
     Snapshot s;
     s.source = path + " frame " + std::to_string(t);
+    s.frame_index = static_cast<std::int64_t>(t);
     s.step = steps[t];
     s.time = time_of(frames, t);
     s.box = box(frames, t);

@@ -335,6 +335,7 @@ struct LammpsDumpReader::Impl {
     // last one seen applies to the frames after it.
     if (!units.empty()) s.metadata["units"] = units;
     s.source = path() + " frame " + std::to_string(frames);
+    s.frame_index = static_cast<std::int64_t>(frames);
     // Arrays grow as atom lines arrive (doubling) instead of being sized from NUMBER OF
     // ATOMS up front: a corrupt count such as 10^13 then ends in a "truncated frame"
     // message, not in an attempt to allocate terabytes.

@@ -236,3 +236,26 @@ TEST(VoroAnalyzeCli, TopWallLoweredOnlyChangesCellsThatReachIt) {
   EXPECT_EQ(bad.exit_code, 3);
   fs::remove_all(dir);
 }
+
+TEST(VoroAnalyzeCli, ReportsTheFrameIndexOfTheFrameRead) {
+  // Three frames; the default is the last one (index 2), --frame 0 the first.
+  const std::string dir = fresh_temp_dir("frames");
+  std::string three = sc_dump(3) + sc_dump(3) + sc_dump(3);
+  for (int k = 0, p = 0; k < 3; ++k) {
+    p = static_cast<int>(three.find("TIMESTEP\n100\n", p));
+    three.replace(p, 13, "TIMESTEP\n" + std::to_string(100 * (k + 1)) + "\n");
+    p += 13;
+  }
+  write_text(dir + "/three.dump", three);
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/three.dump -q --json --compute contacts");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json_number(r.out, "frame"), 2);
+  EXPECT_EQ(json_number(r.out, "step"), 300);
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/three.dump -q --json --compute contacts --frame 0");
+  EXPECT_EQ(json_number(r.out, "frame"), 0);
+  EXPECT_EQ(json_number(r.out, "step"), 100);
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/three.dump -q --json --compute contacts --all-frames");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"frame\": 1, \"step\": 200"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}

@@ -253,11 +253,8 @@ int main(int argc, char** argv) {
       std::vector<Snapshot> frames = io::read_snapshots(path, sel);
       for (auto& f : frames) {
         if (!contact_file.empty()) io::read_lammps_contacts(contact_file, f);
-        Item it{path, std::move(f), 0};
-        // The readers name the frame in `source` as "<path> frame <k>".
-        auto pos = it.snapshot.source.rfind(" frame ");
-        if (pos != std::string::npos) it.frame = std::stol(it.snapshot.source.substr(pos + 7));
-        items.push_back(std::move(it));
+        const long index = static_cast<long>(f.frame_index);
+        items.push_back(Item{path, std::move(f), index});
       }
     }
     const bool single = items.size() == 1;

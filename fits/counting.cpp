@@ -93,8 +93,12 @@ FitResult solve_counting(const std::vector<CountPoint>& pts,
   auto loss = detail::make_loss(o);
   std::vector<double> best_x;
   double best_cost = 1e300;
-  for (std::size_t t = 0; t < tries; ++t) {
-    std::vector<double> x = starts[order[t]];
+  std::vector<bool> held = fixed;
+  if (single) held[1] = true;
+  if (!with_g)
+    for (int i = 2; i < kP; ++i) held[i] = true;
+  // One solve of the counting law from x (updated in place); covariance only when asked.
+  auto solve_from = [&](std::vector<double>& x, bool covariance) {
     ceres::Problem::Options po;
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
@@ -103,12 +107,12 @@ FitResult solve_counting(const std::vector<CountPoint>& pts,
           new ceres::AutoDiffCostFunction<CountingResidual, 1, kP>(new CountingResidual{
               q.mu, q.ad, q.z, r.weighted ? 1.0 / q.sigma : 1.0, single, with_g}),
           loss.get(), x.data());
-    std::vector<bool> held = fixed;
-    if (single) held[1] = true;
-    if (!with_g)
-      for (int i = 2; i < kP; ++i) held[i] = true;
+    return detail::solve_block(problem, x.data(), kP, kBounds, held, o, covariance);
+  };
+  for (std::size_t t = 0; t < tries; ++t) {
+    std::vector<double> x = starts[order[t]];
     // Covariance only for the winner: solve first, recompute below.
-    auto out = detail::solve_block(problem, x.data(), kP, kBounds, held, o, false);
+    auto out = solve_from(x, false);
     if (out.final_cost < best_cost || best_x.empty()) {
       best_cost = out.final_cost;
       best_x = x;
@@ -116,21 +120,9 @@ FitResult solve_counting(const std::vector<CountPoint>& pts,
   }
   // Re-solve from the winner to get its covariance (a few iterations: it is converged).
   std::vector<double> x = best_x;
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  for (const auto& q : pts)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<CountingResidual, 1, kP>(new CountingResidual{
-            q.mu, q.ad, q.z, r.weighted ? 1.0 / q.sigma : 1.0, single, with_g}),
-        loss.get(), x.data());
-  std::vector<bool> held = fixed;
-  if (single) held[1] = true;
-  if (!with_g)
-    for (int i = 2; i < kP; ++i) held[i] = true;
   // Its own convergence flag counts: from an unconverged winner (iteration limit) this
   // second solve may finish the job.
-  auto out = detail::solve_block(problem, x.data(), kP, kBounds, held, o, true);
+  auto out = solve_from(x, true);
   for (const auto& q : pts)
     r.residuals.push_back(
         {q.mu, q.z, r.weighted ? q.sigma : 1.0, model_z(q, x, single, with_g), q.ad});

@@ -378,6 +378,18 @@ struct LammpsDumpReader::Impl {
         while (q < end && !is_space(*q)) ++q;
         return q;
       };
+      // One parsed number into its place (both the fast and the slow path end here).
+      auto store = [&](const Column& col, double v) {
+        switch (col.role) {
+          case Role::Pos: pos[col.axis] = v; break;
+          case Role::Radius: s.radius[k] = v; break;
+          case Role::Diameter: s.radius[k] = 0.5 * v; break;
+          case Role::Vel: s.velocity[k][col.axis] = v; break;
+          case Role::Omega: s.angular_velocity[k][col.axis] = v; break;
+          case Role::Extra: extra[col.extra].values[k] = v; break;
+          default: break;
+        }
+      };
       for (;;) {
         while (p < end && is_space(*p)) ++p;
         if (p == end) break;
@@ -392,15 +404,7 @@ struct LammpsDumpReader::Impl {
           double v = 0;
           auto r = std::from_chars(p, end, v);
           if (r.ec == std::errc() && (r.ptr == end || is_space(*r.ptr)) && std::isfinite(v)) {
-            switch (col.role) {
-              case Role::Pos: pos[col.axis] = v; break;
-              case Role::Radius: s.radius[k] = v; break;
-              case Role::Diameter: s.radius[k] = 0.5 * v; break;
-              case Role::Vel: s.velocity[k][col.axis] = v; break;
-              case Role::Omega: s.angular_velocity[k][col.axis] = v; break;
-              case Role::Extra: extra[col.extra].values[k] = v; break;
-              default: break;
-            }
+            store(col, v);
             p = r.ptr;
             ++c;
             continue;
@@ -433,15 +437,7 @@ struct LammpsDumpReader::Impl {
         // Extra columns may hold +-inf (an unbounded cell's volume); NaN never.
         if (!std::isfinite(v) && (col.role != Role::Extra || std::isnan(v)))
           non_finite(h, c, t, id, id_read);
-        switch (col.role) {
-          case Role::Pos: pos[col.axis] = v; break;
-          case Role::Radius: s.radius[k] = v; break;
-          case Role::Diameter: s.radius[k] = 0.5 * v; break;
-          case Role::Vel: s.velocity[k][col.axis] = v; break;
-          case Role::Omega: s.angular_velocity[k][col.axis] = v; break;
-          case Role::Extra: extra[col.extra].values[k] = v; break;
-          default: break;
-        }
+        store(col, v);
         ++c;
       }
       if (c != ncol) {

@@ -237,6 +237,7 @@ int main(int argc, char** argv) {
     // Check outputs before the long work, so a bad path fails in a second, not after it.
     for (const auto* p : {&output, &neighbours, &summary, &omega_table})
       if (!p->empty()) check_writable(*p, force);
+    if (!results.empty()) check_writable(results, /*overwrite=*/true);  // appended: only its directory
 
     const std::vector<std::string> header = {
         "voro-analyze " + std::string(PACK_VERSION), "command: " + command_line(argc, argv),

@@ -136,6 +136,13 @@ const std::vector<KeyRow>& rows() {
         [](DemConfig& c, double x, const std::string& w) { c.rest_energy = positive(x, w, "rest_energy"); });
     num("check_every", "steps", "1000", "steps between stop-rule checks",
         [](DemConfig& c, double x, const std::string& w) { c.check_every = integer(x, w, "check_every", 1); });
+    num("freeze_depth", "r_p", "0 (off)", "work-skipping: at every check, resting spheres more than "
+        "this below the lowest moving sphere are frozen (not integrated, frozen pairs skipped) "
+        "and woken when motion comes within this distance",
+        [](DemConfig& c, double x, const std::string& w) { c.freeze_depth = non_negative(x, w, "freeze_depth"); });
+    num("freeze_displacement", "r_p", "1e-4", "work-skipping: a sphere displaced by this much "
+        "since the previous check is moving (elastic ringing of a buried sphere: ~1e-5 r_p)",
+        [](DemConfig& c, double x, const std::string& w) { c.freeze_displacement = positive(x, w, "freeze_displacement"); });
     num("max_steps", "", "0 (none)", "step limit",
         [](DemConfig& c, double x, const std::string& w) { c.max_steps = integer(x, w, "max_steps", 0); });
     num("max_time", "s", "0 (none)", "simulated-time limit",
@@ -338,6 +345,8 @@ std::map<std::string, std::string> run_metadata(const DemConfig& c, const Derive
   m["seed"] = std::to_string(c.seed);
   put("rest_speed", c.rest_speed);
   put("rest_energy", c.rest_energy);
+  put("freeze_depth", c.freeze_depth);
+  put("freeze_displacement", c.freeze_displacement);
   m["contact_criterion"] = "JKR contact list of the DEM (contacts persist to delta = -delta_C)";
   for (const auto& kv : make_models(c, d).particle.describe()) m[kv.first] = kv.second;
   return m;

@@ -48,6 +48,9 @@ struct DemConfig {
   double rest_speed = 1e-3;       // at rest: max |v| and max |omega| r below this x U0
   double rest_energy = 1e-6;      // and mean kinetic energy below this x (1/2) m U0^2
   std::int64_t check_every = 1000;  // steps between stop-rule checks
+  double freeze_depth = 0;        // work-skipping: freeze resting spheres this many r_p
+                                  // below the lowest moving one (0: off); see Engine
+  double freeze_displacement = 1e-4;  // "moving": displaced by this x r_p per check
   std::int64_t max_steps = 0;     // step limit (0: none)
   double max_time = 0;            // simulated-time limit (s; 0: none)
   std::uint64_t seed = 1;

@@ -99,6 +99,8 @@ StopReason Deposition::advance(std::int64_t steps) {
     const std::int64_t st = engine_->steps();
     if (st % config_.check_every == 0) {
       engine_->check_finite();
+      if (config_.freeze_depth > 0)
+        engine_->update_frozen(config_.freeze_depth * config_.r_p, config_.freeze_displacement * config_.r_p);
       if (at_rest()) status_ = StopReason::AtRest;
     }
     if (status_ == StopReason::Running && config_.max_steps > 0 && st >= config_.max_steps)
@@ -136,6 +138,7 @@ Snapshot Deposition::snapshot() const {
   s.set_meta("deferred_insertions", static_cast<double>(deferred_));
   s.set_meta("steps", static_cast<double>(e.steps()));
   s.set_meta("simulated_time", e.time());
+  s.set_meta("frozen_at_end", static_cast<double>(e.frozen_count()));
   // The engine sets every ContactFlag itself, so analyses may trust the flags instead of
   // recomputing thresholds (and learn the rolling/twisting fractions).
   s.set_meta("contact_flags", std::string("present"));

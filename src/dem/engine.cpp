@@ -86,10 +86,15 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, co
   m_.push_back(vol * density_);
   inv_m_.push_back(fixed ? 0.0 : 1.0 / m_.back());
   inv_i_.push_back(fixed ? 0.0 : 1.0 / (0.4 * m_.back() * radius * radius));  // I = 2/5 m r^2
+  frozen_.push_back(0);
   wall_state_.emplace_back();
   wall_out_.push_back({Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   rebuild_pending_ = true;
-  forces_valid_ = false;
+  // The others' forces stay valid: recomputing them at the next step would advance their
+  // contact history twice in one step. The newcomer is placed out of contact reach (the
+  // caller's duty; the pair loop forms any contact at the next force evaluation), so its
+  // first half kick is gravity alone.
+  if (forces_valid_) f_.back() = m_.back() * s_.gravity;
   return x_.size() - 1;
 }
 
@@ -339,8 +344,10 @@ void Engine::pair_loop() {
 #pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
+    const bool fi = n_frozen_ > 0 && frozen_[i];
     for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
       const std::uint32_t j = nbr_[e];
+      if (fi && frozen_[j]) continue;  // both frozen: history and last force kept
       PairState& st = state_[e];
       const Vec3 d = min_image(x_[j] - x_[i]);
       const double r2 = d.squaredNorm();
@@ -373,6 +380,7 @@ void Engine::wall_loop() {
 #pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
+    if (frozen_[i]) continue;
     PairState& st = wall_state_[i];
     const double delta = r_[i] - x_[i][2];
     if (!st.active) {
@@ -412,41 +420,50 @@ void dispatch(const PairCoefficients& c, F&& f) {
 }
 }  // namespace
 
+void Engine::accumulate(std::size_t i) {
+  const Vec3 g = s_.gravity;
+  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+  // Fixed order: own row, then the column, then the floor, then body forces.
+  for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e)
+    if (state_[e].active) {
+      f += out_[e].force;
+      t += out_[e].torque_i;
+    }
+  for (std::uint32_t q = col_start_[i]; q < col_start_[i + 1]; ++q) {
+    const std::uint32_t e = col_entry_[q];
+    if (state_[e].active) {
+      f -= out_[e].force;
+      t += out_[e].torque_j;
+    }
+  }
+  if (s_.floor && wall_state_[i].active) {
+    f += wall_out_[i].force;
+    t += wall_out_[i].torque_i;
+  }
+  f += m_[i] * g;
+  if (has_fext_) {
+    f += fext_[i];
+    t += text_[i];
+  }
+  f_[i] = f;
+  t_[i] = t;
+}
+
 void Engine::compute_forces() {
   if (needs_rebuild()) build_neighbours();
   dispatch(pp_, [this]<bool A, bool D, bool S, bool R, bool T>() { pair_loop<A, D, S, R, T>(); });
   if (s_.floor)
     dispatch(pw_, [this]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(); });
   const std::int64_t n = static_cast<std::int64_t>(x_.size());
-  const Vec3 g = s_.gravity;
 #pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    // Fixed order: own row, then the column, then the floor, then body forces.
-    for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e)
-      if (state_[e].active) {
-        f += out_[e].force;
-        t += out_[e].torque_i;
-      }
-    for (std::uint32_t q = col_start_[i]; q < col_start_[i + 1]; ++q) {
-      const std::uint32_t e = col_entry_[q];
-      if (state_[e].active) {
-        f -= out_[e].force;
-        t += out_[e].torque_j;
-      }
+    if (frozen_[i]) {  // not integrated: no sum needed
+      f_[i].setZero();
+      t_[i].setZero();
+      continue;
     }
-    if (s_.floor && wall_state_[i].active) {
-      f += wall_out_[i].force;
-      t += wall_out_[i].torque_i;
-    }
-    f += m_[i] * g;
-    if (has_fext_) {
-      f += fext_[i];
-      t += text_[i];
-    }
-    f_[i] = f;
-    t_[i] = t;
+    accumulate(i);
   }
   forces_valid_ = true;
 }
@@ -458,6 +475,7 @@ void Engine::step() {
 #pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
+    if (frozen_[i]) continue;
     v_[i] += h * inv_m_[i] * f_[i];
     w_[i] += h * inv_i_[i] * t_[i];
     x_[i] += dt * v_[i];
@@ -477,6 +495,46 @@ void Engine::step() {
   }
   time_ += dt;
   ++step_;
+}
+
+std::size_t Engine::update_frozen(double depth, double displacement) {
+  const std::size_t n = x_.size();
+  const double d2 = displacement * displacement;
+  double z_low = INFINITY;
+  std::vector<std::uint8_t> moving(n, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i < x_check_.size()) moving[i] = min_image(x_[i] - x_check_[i]).squaredNorm() >= d2;
+    if (moving[i] && !frozen_[i] && inv_m_[i] > 0) z_low = std::min(z_low, x_[i][2]);
+  }
+  x_check_ = x_;
+  const double z_cut = z_low - depth;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (frozen_[i]) {
+      if (x_[i][2] >= z_cut) {
+        frozen_[i] = 0;
+        --n_frozen_;
+        // The force for its next half kick, from the stored pair outputs (recomputing
+        // the pairs would advance their history a second time in this step).
+        accumulate(i);
+      }
+    } else if (inv_m_[i] > 0 && !moving[i] && x_[i][2] < z_cut) {
+      frozen_[i] = 1;
+      ++n_frozen_;
+      v_[i].setZero();
+      w_[i].setZero();
+    }
+  }
+  return n_frozen_;
+}
+
+void Engine::wake_all() {
+  if (n_frozen_ == 0) return;
+  std::fill(frozen_.begin(), frozen_.end(), 0);
+  n_frozen_ = 0;
+  // Sums from the stored pair outputs (a list not yet rebuilt means forces are recomputed
+  // at the next step anyway).
+  if (forces_valid_ && row_start_.size() == x_.size() + 1)
+    for (std::size_t i = 0; i < x_.size(); ++i) accumulate(i);
 }
 
 void Engine::check_finite() const {
@@ -534,7 +592,7 @@ std::vector<Contact> Engine::contacts() const {
 
 // ---------------------------------------------------------------- checkpoints
 namespace {
-constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '1'};
+constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '2'};  // 2: frozen flags
 template <class T>
 void put(std::ostream& o, const T& v) {
   o.write(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -578,7 +636,7 @@ void Engine::save(std::ostream& o) const {
   put_vec(o, fext_); put_vec(o, text_); put_vec(o, r_); put_vec(o, m_); put_vec(o, inv_m_); put_vec(o, inv_i_);
   put_vec(o, row_start_); put_vec(o, nbr_); put_vec(o, state_); put_vec(o, out_);
   put_vec(o, col_start_); put_vec(o, col_entry_); put_vec(o, wall_state_);
-  put_vec(o, wall_out_); put_vec(o, x_ref_);
+  put_vec(o, wall_out_); put_vec(o, x_ref_); put_vec(o, frozen_); put_vec(o, x_check_);
 }
 
 void Engine::load(std::istream& in, const std::string& where) {
@@ -611,10 +669,13 @@ void Engine::load(std::istream& in, const std::string& where) {
   get_vec(in, inv_i_, where); get_vec(in, row_start_, where); get_vec(in, nbr_, where);
   get_vec(in, state_, where); get_vec(in, out_, where); get_vec(in, col_start_, where);
   get_vec(in, col_entry_, where); get_vec(in, wall_state_, where);
-  get_vec(in, wall_out_, where); get_vec(in, x_ref_, where);
+  get_vec(in, wall_out_, where); get_vec(in, x_ref_, where); get_vec(in, frozen_, where);
+  get_vec(in, x_check_, where);
+  n_frozen_ = static_cast<std::size_t>(std::count(frozen_.begin(), frozen_.end(), 1));
   const std::size_t n = x_.size();
   if (v_.size() != n || r_.size() != n || wall_state_.size() != n ||
-      (!row_start_.empty() && row_start_.size() != n + 1) || state_.size() != nbr_.size())
+      frozen_.size() != n || (!row_start_.empty() && row_start_.size() != n + 1) ||
+      state_.size() != nbr_.size())
     throw InputError(where + ": checkpoint corrupt (inconsistent array sizes)");
 }
 

@@ -92,6 +92,22 @@ class Engine {
   /// sliding test.
   void lock_rotation(std::size_t i) { inv_i_[i] = 0; }
 
+  /// Work-skipping for buried spheres at rest, meant to be called every K steps. A sphere
+  /// moves if it was displaced by `displacement` or more since the previous call (or is new
+  /// since then); speeds are no test, since a buried sphere rings elastically at ~1e-3 U0
+  /// with an amplitude of ~1e-5 r_p after every landing. Let z_low be the lowest centre of
+  /// a moving sphere. Every other mobile sphere with z < z_low - depth is frozen: v = omega
+  /// = 0, it is not integrated, and pairs of two frozen spheres are not evaluated (their
+  /// history and last forces are kept), so a frozen pile acts on its mobile neighbours like
+  /// a rigid substrate. Frozen spheres with z >= z_low - depth are woken, so motion that
+  /// comes within `depth` of the frozen region releases it. Deterministic (any thread
+  /// count). Returns the number of frozen spheres.
+  std::size_t update_frozen(double depth, double displacement);
+  std::size_t frozen_count() const { return n_frozen_; }
+  bool frozen(std::size_t i) const { return frozen_[i] != 0; }
+  /// Wakes every frozen sphere.
+  void wake_all();
+
   EnergyReport energy() const;
   /// The current contact list (forces and torques on i), recomputed from the stored
   /// history without changing it (STYLE.md 3: diagnostics never update history).
@@ -113,6 +129,7 @@ class Engine {
   void build_neighbours();
   bool needs_rebuild() const;
   void compute_forces();
+  void accumulate(std::size_t i);  // f_[i], t_[i] from the stored pair outputs
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
   void pair_loop();
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
@@ -130,6 +147,9 @@ class Engine {
 
   std::vector<Vec3> x_, v_, w_, f_, t_, fext_, text_;
   std::vector<double> r_, m_, inv_m_, inv_i_;
+  std::vector<std::uint8_t> frozen_;  // 1: frozen by update_frozen()
+  std::size_t n_frozen_ = 0;
+  std::vector<Vec3> x_check_;  // positions at the last update_frozen()
   // Neighbour list (CSR over i, entries j > i in increasing order).
   std::vector<std::uint32_t> row_start_, nbr_;
   std::vector<PairState> state_;

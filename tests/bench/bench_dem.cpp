@@ -6,9 +6,11 @@
 //     r_p = 5 um, E = 5 MPa, dt = 0.1 t_R, jkr + tsuji + mindlin + rolling sds + twisting
 //     marshall), ours on 1 and 2 threads against `lmp` running the emitted input with
 //     exactly our injections, in the same run, one core; and N = 1e4 in a wider box.
-//  4. (--study N) run time against error: phi and Z of finished depositions over seeds as
-//     E is reduced and dt grows.
-// Usage: bench_dem [--steps S] [--steps-large S] [--no-lammps] [--study N [--seeds K]].
+//  4. (--study N) run time against error: phi and Z of finished depositions over seeds at
+//     one (Ad, mu_f) as E is raised/reduced around the soft-contact rule, dt grows, and
+//     buried resting spheres are frozen.
+// Usage: bench_dem [--steps S] [--steps-large S] [--no-lammps]
+//        [--study N [--seeds K] [--ad A] [--mu M]].
 // CPU time is measured with
 // getrusage (the machine may be shared: wall time would measure the neighbours).
 #include <sys/resource.h>
@@ -290,37 +292,59 @@ Packing measure(const Deposition& run) {
   return p;
 }
 
-void error_study(std::int64_t n, int seeds) {
-  std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = 8, mu_f = 0.3, e = 0.3, %d seeds; bulk slab 2 r_p above the floor to 2 r_p below the highest touching sphere)\n",
-              static_cast<long long>(n), seeds);
-  std::printf("| E (Pa) | a0/r_p | dt / t_R | phi mean | phi sd | Z mean | Z sd | CPU s per run | stopped at rest |\n|---|---|---|---|---|---|---|---|---|\n");
-  struct Setting {
-    double e, dt_r;
-  };
-  for (const Setting st : {Setting{0, 0.1}, Setting{0, 0.2}, Setting{1e8, 0.1}, Setting{3e7, 0.1}, Setting{1e9, 0.1}}) {
+// Settings of the study, relative to the defaults at the chosen (Ad, mu_f): E as a
+// multiple of the soft-contact rule's E, dt as a fraction of t_R, freezing depth (r_p).
+struct StudySetting {
+  const char* name;
+  double e_factor, dt_r, freeze;
+};
+
+void error_study(std::int64_t n, int seeds, double ad, double mu) {
+  DemConfig c0;
+  c0.ad = ad;
+  c0.mu = mu;
+  const Derived rule = derive(c0);
+  std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = %g, "
+              "mu_f = %g, e = %g, %d seeds; soft-contact rule E = %.3g Pa; bulk slab 2 r_p above "
+              "the floor to 2 r_p below the highest touching sphere)\n",
+              static_cast<long long>(n), ad, mu, c0.restitution, seeds, rule.youngs_modulus);
+  std::printf("| setting | E (Pa) | a0/r_p | dt / t_R | freeze (r_p) | phi mean | phi sd | Z mean | "
+              "Z sd | CPU s per run | steps per run | frozen at end | stopped at rest |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  const StudySetting settings[] = {{"stiff reference", 4.0, 0.1, 0},
+                                   {"default", 1.0, 0.1, 0},
+                                   {"dt x2", 1.0, 0.2, 0},
+                                   {"freeze 6 r_p", 1.0, 0.1, 6},
+                                   {"E / 3", 1.0 / 3.0, 0.1, 0}};
+  for (const StudySetting& st : settings) {
     std::vector<double> phi, z;
-    double cpu = 0, a0 = 0;
+    double cpu = 0, a0 = 0, steps = 0, frozen = 0;
     int rest = 0;
     for (int s = 0; s < seeds; ++s) {
-      DemConfig c;
+      DemConfig c = c0;
       c.n = n;
-      c.ad = 8.0;
-      c.mu = 0.3;
-      c.restitution = 0.3;  // captures on the pile (at e = 0.7 spheres keep bouncing)
       c.seed = static_cast<std::uint64_t>(s + 1);
-      if (st.e > 0) c.youngs_modulus = st.e;
+      c.youngs_modulus = st.e_factor * rule.youngs_modulus;
       c.dt_rayleigh = st.dt_r;
+      c.freeze_depth = st.freeze;
       const Derived d0 = derive(c);
       c.max_time = n * d0.interval + 4e-3;
       Deposition run(c);
-      const double c0 = cpu_self();
+      const double t0 = cpu_self();
       run.run([](const Deposition&) {});
-      cpu += cpu_self() - c0;
+      const double used = cpu_self() - t0;
+      cpu += used;
       rest += run.status() == StopReason::AtRest;
       const Packing p = measure(run);
       phi.push_back(p.phi);
       z.push_back(p.z);
       a0 = run.derived().a0_radii;
+      steps += static_cast<double>(run.engine().steps());
+      frozen += static_cast<double>(run.engine().frozen_count());
+      std::fprintf(stderr, "  %s seed %d: phi %.4f Z %.3f, %.1f CPU s, %lld steps, %s\n", st.name,
+                   s + 1, p.phi, p.z, used, static_cast<long long>(run.engine().steps()),
+                   stop_reason_name(run.status()));
     }
     auto stats = [](const std::vector<double>& v, double& m, double& sd) {
       m = 0;
@@ -333,11 +357,9 @@ void error_study(std::int64_t n, int seeds) {
     double pm, ps, zm, zsd;
     stats(phi, pm, ps);
     stats(z, zm, zsd);
-    DemConfig c;
-    c.ad = 8.0;
-    if (st.e > 0) c.youngs_modulus = st.e;
-    std::printf("| %.3g%s | %.3f | %.2f | %.4f | %.4f | %.3f | %.3f | %.1f | %d/%d |\n", derive(c).youngs_modulus,
-                st.e > 0 ? "" : " (rule)", a0, st.dt_r, pm, ps, zm, zsd, cpu / seeds, rest, seeds);
+    std::printf("| %s | %.3g | %.3f | %.2f | %g | %.4f | %.4f | %.3f | %.3f | %.1f | %.3g | %.0f | %d/%d |\n",
+                st.name, st.e_factor * rule.youngs_modulus, a0, st.dt_r, st.freeze, pm, ps, zm, zsd,
+                cpu / seeds, steps / seeds, frozen / seeds, rest, seeds);
     std::fflush(stdout);
   }
 }
@@ -356,15 +378,18 @@ int main(int argc, char** argv) {
   bool lammps = true;
   std::int64_t study_n = 0;
   int study_seeds = 3;
+  double study_ad = 8.0, study_mu = 0.3;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--steps-large") && i + 1 < argc) steps_large = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-lammps")) lammps = false;
     else if (!std::strcmp(argv[i], "--study") && i + 1 < argc) study_n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) study_seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ad") && i + 1 < argc) study_ad = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--mu") && i + 1 < argc) study_mu = std::atof(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_dem [--steps S] [--steps-large S] [--no-lammps] "
-                           "[--study N [--seeds K]]\n");
+                           "[--study N [--seeds K] [--ad A] [--mu M]]\n");
       return 2;
     }
   }
@@ -372,7 +397,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(root);
   std::printf("# bench_dem (work directory %s)\n", root.c_str());
   if (study_n > 0) {  // only the (long) run-time-vs-error study
-    error_study(study_n, study_seeds);
+    error_study(study_n, study_seeds, study_ad, study_mu);
     return 0;
   }
   bench_inversion();

@@ -256,3 +256,45 @@ TEST(Checkpoint, ResumeIsBitIdentical) {
   std::stringstream bad("not a checkpoint");
   EXPECT_THROW(c.load(bad, "bad.ck"), pack::InputError);
 }
+
+// Work-skipping (Engine::update_frozen): a resting sphere far below the only moving one is
+// frozen and holds still; a sphere landing on it is carried as by a rigid substrate; the
+// frozen one wakes when the moving one comes within the depth, and at rest both freeze.
+TEST(Freezing, BuriedRestingSphereFreezesCarriesItsNeighbourAndWakes) {
+  EngineSettings s;
+  s.periodic_xy = false;
+  s.dt = 2e-9;
+  // Strong adhesion and damping: the landing sphere sticks.
+  const ContactModel m = model("jkr", 0.2, "tsuji", 0.05, "mindlin", 0.3, "sds", 2e-9, "marshall");
+  Engine e(m, m, kMat, kMat, s);
+  e.add_particle(Vec3(0, 0, kRadius), Vec3::Zero(), kRadius);
+  for (int q = 0; q < 20000; ++q) e.step();  // settles onto the floor
+  const double depth = 6 * kRadius, disp = 1e-4 * kRadius;
+  e.add_particle(Vec3(0.1 * kRadius, 0, 12 * kRadius), Vec3(0, 0, -0.2), kRadius);
+  EXPECT_EQ(e.update_frozen(depth, disp), 0u);  // first call: no displacement known yet
+  for (int q = 0; q < 200; ++q) e.step();
+  EXPECT_EQ(e.update_frozen(depth, disp), 1u);
+  ASSERT_TRUE(e.frozen(0));
+  EXPECT_FALSE(e.frozen(1));
+  const Vec3 x0 = e.positions()[0];
+  EXPECT_EQ(e.velocities()[0], Vec3::Zero());
+  bool woke = false;
+  for (int block = 0; block < 1500; ++block) {
+    for (int q = 0; q < 200; ++q) e.step();
+    if (!woke) EXPECT_EQ(e.positions()[0], x0);  // not integrated while frozen
+    e.update_frozen(depth, disp);
+    // Woken exactly when the moving sphere is within `depth` above it.
+    if (!e.frozen(0)) woke = true;
+    if (!woke) EXPECT_GE(e.positions()[1][2] - depth, x0[2] - 1e-3 * kRadius);
+  }
+  EXPECT_TRUE(woke);
+  // The upper sphere stays on the lower one (adhesive contact), both at rest: frozen.
+  EXPECT_NEAR(e.positions()[1][2] - e.positions()[0][2], 2 * kRadius, 0.05 * kRadius);
+  EXPECT_EQ(e.frozen_count(), 2u);
+  EXPECT_EQ(e.contacts().size(), 2u);  // floor-0 and 0-1 kept while frozen
+  e.wake_all();
+  EXPECT_EQ(e.frozen_count(), 0u);
+  for (int q = 0; q < 2000; ++q) e.step();
+  EXPECT_NEAR(e.positions()[1][2] - e.positions()[0][2], 2 * kRadius, 0.05 * kRadius);
+  e.check_finite();
+}

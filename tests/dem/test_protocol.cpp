@@ -191,6 +191,50 @@ TEST(Deposition, CheckpointResumesBitIdentically) {
   std::filesystem::remove_all(dir);
 }
 
+// Freezing (freeze_depth > 0) keeps the run deterministic: 1 and 2 threads agree bit for
+// bit, and a checkpoint taken while spheres are frozen resumes bit-identically.
+TEST(Deposition, FreezingIsDeterministicAndResumesBitIdentically) {
+  const std::string dir = tmpdir("freeze");
+  DemConfig c = small(60);  // a narrow column, so that the pile is several layers deep
+  c.side_radii = 6;
+  c.height_radii = 20;
+  c.interval = 4e-6;
+  c.ad = 40.0;
+  c.restitution = 0.1;
+  c.freeze_depth = 2;
+  c.freeze_displacement = 0.02;  // coarse, so that spheres freeze within the test's steps
+  c.check_every = 100;
+  std::vector<Vec3> pos[3];
+  std::size_t frozen[3] = {0, 0, 0};
+  for (int t = 0; t < 3; ++t) {
+    DemConfig ct = c;
+    ct.threads = t == 1 ? 2 : 1;
+    Deposition run(ct);
+    run.engine().set_parallel_threshold(0);
+    if (t < 2) {
+      run.advance(64000);
+      frozen[t] = run.engine().frozen_count();
+      run.advance(4000);
+    } else {  // resume from a checkpoint written at step 64000
+      Deposition first(ct);
+      first.advance(64000);
+      first.save_checkpoint(dir + "/run.ck");
+      run.resume(dir + "/run.ck");
+      frozen[t] = run.engine().frozen_count();
+      run.advance(4000);
+    }
+    pos[t] = run.engine().positions();
+  }
+  EXPECT_GT(frozen[0], 0u);  // the test exercises frozen spheres
+  EXPECT_EQ(frozen[0], frozen[1]);
+  EXPECT_EQ(frozen[0], frozen[2]);
+  for (int t = 1; t < 3; ++t) {
+    ASSERT_EQ(pos[0].size(), pos[t].size());
+    for (std::size_t i = 0; i < pos[0].size(); ++i) EXPECT_EQ(pos[0][i], pos[t][i]) << t << " " << i;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Deposition, StopsAtRestAndSaysWhich) {
   // Few spheres, strong adhesion and strong damping: they stick and come to rest quickly.
   // (With e = 0.7 they bounce off the floor: the rebound speed 0.7 U0 exceeds the JKR

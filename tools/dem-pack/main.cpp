@@ -174,8 +174,9 @@ int main(int argc, char** argv) {
       if (!ck.empty() && ck_every > 0 && now % ck_every == 0) run.save_checkpoint(ck);
       const auto e = run.engine().energy();
       char extra[160];
-      std::snprintf(extra, sizeof extra, "in %lld/%lld t=%.3gs vmax=%.2g", static_cast<long long>(run.inserted()),
-                    static_cast<long long>(cfg.n), run.engine().time(), e.max_speed);
+      std::snprintf(extra, sizeof extra, "in %lld/%lld t=%.3gs vmax=%.2g frozen=%zu",
+                    static_cast<long long>(run.inserted()), static_cast<long long>(cfg.n),
+                    run.engine().time(), e.max_speed, run.engine().frozen_count());
       bar.update(static_cast<double>(run.inserted()) - (run.status() == StopReason::Running ? 0.5 : 0), extra);
     }
     bar.finish();

@@ -21,6 +21,11 @@
 //    cell. Degenerate (near zero-area) faces are dropped symmetrically.
 #include "voronoi/tessellation.h"
 
+// Block triangulations allocate from a per-worker huge-page arena (block_arena.h); this
+// must precede every CGAL header.
+#include "voronoi/block_arena.h"
+#define CGAL_ALLOCATOR(T) pack::voronoi::detail::ArenaAllocator<T>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <Eigen/Geometry>  // cross products
 #include <CGAL/Regular_triangulation_3.h>
@@ -705,11 +710,14 @@ Tessellation tessellate(const Snapshot& s, const TessellationOptions& opt) {
     std::exception_ptr error;
     std::mutex error_mutex;
     auto worker = [&]() {
+      detail::BlockArena arena;  // reused by this worker's blocks (no re-faulting)
+      detail::ArenaScope scope(arena);
       for (;;) {
         const std::size_t k = next.fetch_add(1);
         if (k >= jobs.size()) return;
         try {
           run_block(P, jobs[k].owned, jobs[k].lo, jobs[k].hi, jobs[k].margin, results[base + k]);
+          arena.reset();  // the block's triangulation is gone
         } catch (...) {
           std::lock_guard<std::mutex> lock(error_mutex);
           if (!error) error = std::current_exception();

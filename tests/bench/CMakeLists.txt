@@ -7,8 +7,9 @@ target_compile_definitions(bench_io PRIVATE PACK_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_executable(bench_structure bench_structure.cpp)
 target_link_libraries(bench_structure PRIVATE pack_freevolume pack_voronoi pack_contacts)
 # Tessellation benchmark: ours vs the voro++ library, time and peak RSS.
-add_executable(bench_tessellation bench_tessellation.cpp)
-target_link_libraries(bench_tessellation PRIVATE pack_voronoi pack_voropp_reference)
+# cgal_insert_floor.cpp: CGAL's insertion of the bare points, the floor of any CGAL method.
+add_executable(bench_tessellation bench_tessellation.cpp cgal_insert_floor.cpp)
+target_link_libraries(bench_tessellation PRIVATE pack_voronoi pack_voropp_reference CGAL::CGAL)
 # Fit benchmark (fits engineer): whole fit set on 1e2..1e4 rows; Ceres vs Eigen LM.
 add_executable(bench_fits bench_fits.cpp)
 target_link_libraries(bench_fits PRIVATE pack_fits)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cgal_insert_floor.h"
 #include "voronoi/tessellation.h"
 #include "voronoi_test_util.h"
 #include "voropp_reference.h"
@@ -72,6 +73,8 @@ bool run_case(const Snapshot& s, const std::string& tool, int threads, Result& r
     if (tool == "voro++") {
       const auto v = testutil::voropp_periodic(s, true, false);
       for (double x : v.volume) vsum += x;
+    } else if (tool == "cgal-ins") {
+      if (pack::bench::cgal_insert_only(s) == 0) _exit(3);  // no volumes here
     } else {
       TessellationOptions opt;
       opt.faces = false;
@@ -118,18 +121,20 @@ int main(int argc, char** argv) {
   std::printf("# power tessellation + volumes, periodic box; time = wall clock of the call\n");
   std::printf("# cpu_s = user+system CPU of the call; B/particle = (peak RSS - RSS before the\n");
   std::printf("# call) / N; speed = wall(voro++) / wall, cpu_speed = cpu(voro++) / cpu\n");
-  std::printf("%-5s %8s %-7s %3s %8s %8s %10s %10s %7s %9s %6s %8s %9s\n", "input", "N", "tool",
+  std::printf("# cgal-ins = CGAL Regular_triangulation_3 insertion of the bare points only (no\n");
+  std::printf("# ghosts, no volumes): the floor of any method built on CGAL's triangulation\n");
+  std::printf("%-5s %8s %-8s %3s %8s %8s %10s %10s %7s %9s %6s %8s %9s\n", "input", "N", "tool",
               "thr", "wall_s", "cpu_s", "peakRSS_MB", "B/particle", "speed", "cpu_speed", "blocks",
               "repaired", "vol_err");
   for (const Input& in : inputs) {
     const Snapshot s = make_input(in.kind, in.n);
     double t_ref = 0, c_ref = 0;
     for (const auto& [tool, threads] :
-         std::vector<std::pair<std::string, int>>{{"voro++", 1}, {"ours", 1}, {"ours", 2}}) {
+         std::vector<std::pair<std::string, int>>{{"voro++", 1}, {"cgal-ins", 1}, {"ours", 1}, {"ours", 2}}) {
       Result r;
       double peak = 0;
       if (!run_case(s, tool, threads, r, peak)) {
-        std::printf("%-5s %8zu %-7s %3d   FAILED\n", in.kind.c_str(), in.n, tool.c_str(), threads);
+        std::printf("%-5s %8zu %-8s %3d   FAILED\n", in.kind.c_str(), in.n, tool.c_str(), threads);
         continue;
       }
       if (tool == "voro++") {
@@ -137,10 +142,12 @@ int main(int argc, char** argv) {
         c_ref = r.cpu_seconds;
       }
       const double bpp = (peak - r.rss_before_kb) * 1024.0 / double(in.n);
-      std::printf("%-5s %8zu %-7s %3d %8.3f %8.3f %10.1f %10.0f %7.2f %9.2f %6zu %8zu %9.1e\n",
+      char vol[16];
+      std::snprintf(vol, sizeof vol, "%9.1e", r.volume_check);
+      std::printf("%-5s %8zu %-8s %3d %8.3f %8.3f %10.1f %10.0f %7.2f %9.2f %6zu %8zu %9s\n",
                   in.kind.c_str(), in.n, tool.c_str(), threads, r.seconds, r.cpu_seconds,
                   peak / 1024.0, bpp, t_ref / r.seconds, c_ref / r.cpu_seconds, r.n_blocks,
-                  r.n_repaired, r.volume_check);
+                  r.n_repaired, tool == "cgal-ins" ? "-" : vol);
       std::fflush(stdout);
     }
   }

@@ -339,11 +339,8 @@ inline bool contact_law(const PairInput& in, const PairCoefficients& c, double d
 
 template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
 void Engine::pair_loop() {
-  const std::int64_t n = static_cast<std::int64_t>(x_.size());
   const double dt = s_.dt;
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
+  for_particles([&](std::size_t i) {
     const bool fi = n_frozen_ > 0 && frozen_[i];
     for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
       const std::uint32_t j = nbr_[e];
@@ -369,22 +366,19 @@ void Engine::pair_loop() {
                                                            o.torque_j))
         continue;
     }
-  }
+  });
 }
 
 template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
 void Engine::wall_loop() {
-  const std::int64_t n = static_cast<std::int64_t>(x_.size());
   const double dt = s_.dt;
   const Vec3 nw(0, 0, -1);  // from the particle to the floor
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    if (frozen_[i]) continue;
+  for_particles([&](std::size_t i) {
+    if (frozen_[i]) return;
     PairState& st = wall_state_[i];
     const double delta = r_[i] - x_[i][2];
     if (!st.active) {
-      if (delta <= 0) continue;
+      if (delta <= 0) return;
       // Sphere on a plane: R = r_i, m_eff = m_i.
       form_contact(st, r_[i], INFINITY, inv_m_[i], 0.0, pw_);
     }
@@ -398,7 +392,7 @@ void Engine::wall_loop() {
     PairOut& o = wall_out_[i];
     contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pw_, dt, st, o.force, o.torque_i,
                                                     o.torque_j);
-  }
+  });
 }
 
 namespace {
@@ -454,28 +448,22 @@ void Engine::compute_forces() {
   dispatch(pp_, [this]<bool A, bool D, bool S, bool R, bool T>() { pair_loop<A, D, S, R, T>(); });
   if (s_.floor)
     dispatch(pw_, [this]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(); });
-  const std::int64_t n = static_cast<std::int64_t>(x_.size());
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
+  for_particles([&](std::size_t i) {
     if (frozen_[i]) {  // not integrated: no sum needed
       f_[i].setZero();
       t_[i].setZero();
-      continue;
+      return;
     }
     accumulate(i);
-  }
+  });
   forces_valid_ = true;
 }
 
 void Engine::step() {
   if (!forces_valid_) compute_forces();
-  const std::int64_t n = static_cast<std::int64_t>(x_.size());
   const double dt = s_.dt, h = 0.5 * dt;
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    if (frozen_[i]) continue;
+  for_particles([&](std::size_t i) {
+    if (frozen_[i]) return;
     v_[i] += h * inv_m_[i] * f_[i];
     w_[i] += h * inv_i_[i] * t_[i];
     x_[i] += dt * v_[i];
@@ -485,14 +473,12 @@ void Engine::step() {
       if (x_[i][0] >= s_.box_x) x_[i][0] -= s_.box_x;  // floor() round-off at the edge
       if (x_[i][1] >= s_.box_y) x_[i][1] -= s_.box_y;
     }
-  }
+  });
   compute_forces();
-#pragma omp parallel for schedule(static) num_threads(s_.threads) if (s_.threads > 1 && x_.size() >= parallel_min_)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
+  for_particles([&](std::size_t i) {
     v_[i] += h * inv_m_[i] * f_[i];
     w_[i] += h * inv_i_[i] * t_[i];
-  }
+  });
   time_ += dt;
   ++step_;
 }

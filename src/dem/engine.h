@@ -129,6 +129,19 @@ class Engine {
   void build_neighbours();
   bool needs_rebuild() const;
   void compute_forces();
+  /// body(i) for every particle: on s_.threads OpenMP threads from parallel_min_
+  /// particles on, else a plain loop (an OpenMP region costs futex calls even when it
+  /// runs on one thread: 5 per step, ~20 % of a one-thread run).
+  template <class F>
+  void for_particles(F&& body) {
+    const std::int64_t n = static_cast<std::int64_t>(x_.size());
+    if (s_.threads > 1 && x_.size() >= parallel_min_) {
+#pragma omp parallel for schedule(static) num_threads(s_.threads)
+      for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+    } else {
+      for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+    }
+  }
   void accumulate(std::size_t i);  // f_[i], t_[i] from the stored pair outputs
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
   void pair_loop();

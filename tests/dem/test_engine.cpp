@@ -281,11 +281,15 @@ TEST(Freezing, BuriedRestingSphereFreezesCarriesItsNeighbourAndWakes) {
   bool woke = false;
   for (int block = 0; block < 1500; ++block) {
     for (int q = 0; q < 200; ++q) e.step();
-    if (!woke) EXPECT_EQ(e.positions()[0], x0);  // not integrated while frozen
+    if (!woke) {
+      EXPECT_EQ(e.positions()[0], x0);  // not integrated while frozen
+    }
     e.update_frozen(depth, disp);
     // Woken exactly when the moving sphere is within `depth` above it.
     if (!e.frozen(0)) woke = true;
-    if (!woke) EXPECT_GE(e.positions()[1][2] - depth, x0[2] - 1e-3 * kRadius);
+    if (!woke) {
+      EXPECT_GE(e.positions()[1][2] - depth, x0[2] - 1e-3 * kRadius);
+    }
   }
   EXPECT_TRUE(woke);
   // The upper sphere stays on the lower one (adhesive contact), both at rest: frozen.

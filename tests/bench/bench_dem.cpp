@@ -10,7 +10,8 @@
 //     one (Ad, mu_f) as E is raised/reduced around the soft-contact rule, dt grows, and
 //     buried resting spheres are frozen.
 // Usage: bench_dem [--steps S] [--steps-large S] [--no-lammps]
-//        [--study N [--seeds K] [--ad A] [--mu M]].
+//        [--study N [--seeds K] [--ad A] [--mu M] [--e-factor F]]
+// (--e-factor F: only one setting, E = F x the soft-contact rule's E, dt = 0.1 t_R).
 // CPU time is measured with
 // getrusage (the machine may be shared: wall time would measure the neighbours).
 #include <sys/resource.h>
@@ -299,7 +300,7 @@ struct StudySetting {
   double e_factor, dt_r, freeze;
 };
 
-void error_study(std::int64_t n, int seeds, double ad, double mu) {
+void error_study(std::int64_t n, int seeds, double ad, double mu, double only_e_factor) {
   DemConfig c0;
   c0.ad = ad;
   c0.mu = mu;
@@ -312,11 +313,12 @@ void error_study(std::int64_t n, int seeds, double ad, double mu) {
               "Z sd | CPU s per run | steps per run | frozen at end | stopped at rest |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
-  const StudySetting settings[] = {{"stiff reference", 4.0, 0.1, 0},
-                                   {"default", 1.0, 0.1, 0},
-                                   {"dt x2", 1.0, 0.2, 0},
-                                   {"freeze 6 r_p", 1.0, 0.1, 6},
-                                   {"E / 3", 1.0 / 3.0, 0.1, 0}};
+  std::vector<StudySetting> settings = {{"stiff reference", 4.0, 0.1, 0},
+                                        {"default", 1.0, 0.1, 0},
+                                        {"dt x2", 1.0, 0.2, 0},
+                                        {"freeze 6 r_p", 1.0, 0.1, 6},
+                                        {"E / 3", 1.0 / 3.0, 0.1, 0}};
+  if (only_e_factor > 0) settings = {{"E x factor", only_e_factor, 0.1, 0}};  // one extra point
   for (const StudySetting& st : settings) {
     std::vector<double> phi, z;
     double cpu = 0, a0 = 0, steps = 0, frozen = 0;
@@ -378,7 +380,7 @@ int main(int argc, char** argv) {
   bool lammps = true;
   std::int64_t study_n = 0;
   int study_seeds = 3;
-  double study_ad = 8.0, study_mu = 0.3;
+  double study_ad = 8.0, study_mu = 0.3, study_e_factor = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--steps-large") && i + 1 < argc) steps_large = std::atoll(argv[++i]);
@@ -387,9 +389,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) study_seeds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--ad") && i + 1 < argc) study_ad = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--mu") && i + 1 < argc) study_mu = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--e-factor") && i + 1 < argc) study_e_factor = std::atof(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_dem [--steps S] [--steps-large S] [--no-lammps] "
-                           "[--study N [--seeds K] [--ad A] [--mu M]]\n");
+                           "[--study N [--seeds K] [--ad A] [--mu M] [--e-factor F]]\n");
       return 2;
     }
   }
@@ -397,7 +400,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(root);
   std::printf("# bench_dem (work directory %s)\n", root.c_str());
   if (study_n > 0) {  // only the (long) run-time-vs-error study
-    error_study(study_n, study_seeds, study_ad, study_mu);
+    error_study(study_n, study_seeds, study_ad, study_mu, study_e_factor);
     return 0;
   }
   bench_inversion();

@@ -10,8 +10,10 @@
 //     one (Ad, mu_f) as E is raised/reduced around the soft-contact rule, dt grows, and
 //     buried resting spheres are frozen.
 // Usage: bench_dem [--steps S] [--steps-large S] [--no-lammps]
-//        [--study N [--seeds K] [--ad A] [--mu M] [--e-factor F]]
-// (--e-factor F: only one setting, E = F x the soft-contact rule's E, dt = 0.1 t_R).
+//        [--study N [--seeds K] [--ad A] [--mu M] [--e-factor F] [--dt-r X] [--freeze D]
+//        [--freeze-disp X]]
+// (any of the last four: only that one setting; E = F x the soft-contact rule's E, dt = X
+// t_R, freezing depth D r_p and displacement threshold X r_p; defaults 1, 0.1, 0, 1e-4).
 // CPU time is measured with
 // getrusage (the machine may be shared: wall time would measure the neighbours).
 #include <sys/resource.h>
@@ -297,10 +299,10 @@ Packing measure(const Deposition& run) {
 // multiple of the soft-contact rule's E, dt as a fraction of t_R, freezing depth (r_p).
 struct StudySetting {
   const char* name;
-  double e_factor, dt_r, freeze;
+  double e_factor, dt_r, freeze, freeze_disp = 1e-4;
 };
 
-void error_study(std::int64_t n, int seeds, double ad, double mu, double only_e_factor) {
+void error_study(std::int64_t n, int seeds, double ad, double mu, const StudySetting* only) {
   DemConfig c0;
   c0.ad = ad;
   c0.mu = mu;
@@ -309,7 +311,7 @@ void error_study(std::int64_t n, int seeds, double ad, double mu, double only_e_
               "mu_f = %g, e = %g, %d seeds; soft-contact rule E = %.3g Pa; bulk slab 2 r_p above "
               "the floor to 2 r_p below the highest touching sphere)\n",
               static_cast<long long>(n), ad, mu, c0.restitution, seeds, rule.youngs_modulus);
-  std::printf("| setting | E (Pa) | a0/r_p | dt / t_R | freeze (r_p) | phi mean | phi sd | Z mean | "
+  std::printf("| setting | E (Pa) | a0/r_p | dt / t_R | freeze depth / displacement (r_p) | phi mean | phi sd | Z mean | "
               "Z sd | CPU s per run | steps per run | frozen at end | stopped at rest |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
@@ -318,7 +320,7 @@ void error_study(std::int64_t n, int seeds, double ad, double mu, double only_e_
                                         {"dt x2", 1.0, 0.2, 0},
                                         {"freeze 6 r_p", 1.0, 0.1, 6},
                                         {"E / 3", 1.0 / 3.0, 0.1, 0}};
-  if (only_e_factor > 0) settings = {{"E x factor", only_e_factor, 0.1, 0}};  // one extra point
+  if (only) settings = {*only};  // one extra point
   for (const StudySetting& st : settings) {
     std::vector<double> phi, z;
     double cpu = 0, a0 = 0, steps = 0, frozen = 0;
@@ -330,6 +332,7 @@ void error_study(std::int64_t n, int seeds, double ad, double mu, double only_e_
       c.youngs_modulus = st.e_factor * rule.youngs_modulus;
       c.dt_rayleigh = st.dt_r;
       c.freeze_depth = st.freeze;
+      c.freeze_displacement = st.freeze_disp;
       const Derived d0 = derive(c);
       c.max_time = n * d0.interval + 4e-3;
       Deposition run(c);
@@ -359,8 +362,8 @@ void error_study(std::int64_t n, int seeds, double ad, double mu, double only_e_
     double pm, ps, zm, zsd;
     stats(phi, pm, ps);
     stats(z, zm, zsd);
-    std::printf("| %s | %.3g | %.3f | %.2f | %g | %.4f | %.4f | %.3f | %.3f | %.1f | %.3g | %.0f | %d/%d |\n",
-                st.name, st.e_factor * rule.youngs_modulus, a0, st.dt_r, st.freeze, pm, ps, zm, zsd,
+    std::printf("| %s | %.3g | %.3f | %.2f | %g / %g | %.4f | %.4f | %.3f | %.3f | %.1f | %.3g | %.0f | %d/%d |\n",
+                st.name, st.e_factor * rule.youngs_modulus, a0, st.dt_r, st.freeze, st.freeze_disp, pm, ps, zm, zsd,
                 cpu / seeds, steps / seeds, frozen / seeds, rest, seeds);
     std::fflush(stdout);
   }
@@ -380,7 +383,9 @@ int main(int argc, char** argv) {
   bool lammps = true;
   std::int64_t study_n = 0;
   int study_seeds = 3;
-  double study_ad = 8.0, study_mu = 0.3, study_e_factor = 0;
+  double study_ad = 8.0, study_mu = 0.3;
+  StudySetting custom{"custom", 1.0, 0.1, 0, 1e-4};
+  bool use_custom = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--steps-large") && i + 1 < argc) steps_large = std::atoll(argv[++i]);
@@ -389,10 +394,13 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) study_seeds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--ad") && i + 1 < argc) study_ad = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--mu") && i + 1 < argc) study_mu = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--e-factor") && i + 1 < argc) study_e_factor = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--e-factor") && i + 1 < argc) custom.e_factor = std::atof(argv[++i]), use_custom = true;
+    else if (!std::strcmp(argv[i], "--dt-r") && i + 1 < argc) custom.dt_r = std::atof(argv[++i]), use_custom = true;
+    else if (!std::strcmp(argv[i], "--freeze") && i + 1 < argc) custom.freeze = std::atof(argv[++i]), use_custom = true;
+    else if (!std::strcmp(argv[i], "--freeze-disp") && i + 1 < argc) custom.freeze_disp = std::atof(argv[++i]), use_custom = true;
     else {
       std::fprintf(stderr, "usage: bench_dem [--steps S] [--steps-large S] [--no-lammps] "
-                           "[--study N [--seeds K] [--ad A] [--mu M] [--e-factor F]]\n");
+                           "[--study N [--seeds K] [--ad A] [--mu M] [--e-factor F] [--dt-r X] [--freeze D] [--freeze-disp X]]\n");
       return 2;
     }
   }
@@ -400,7 +408,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(root);
   std::printf("# bench_dem (work directory %s)\n", root.c_str());
   if (study_n > 0) {  // only the (long) run-time-vs-error study
-    error_study(study_n, study_seeds, study_ad, study_mu, study_e_factor);
+    error_study(study_n, study_seeds, study_ad, study_mu, use_custom ? &custom : nullptr);
     return 0;
   }
   bench_inversion();

@@ -102,8 +102,11 @@ const std::vector<KeyRow>& rows() {
         [](DemConfig& c, double x, const std::string& w) { c.work_adhesion = non_negative(x, w, "w"); });
     num("Ad", "", "from w", "adhesion parameter Ad = w/(2 rho_p U0^2 R), R = r_p/2; sets w",
         [](DemConfig& c, double x, const std::string& w) { c.ad = non_negative(x, w, "Ad"); });
-    num("a0_max", "r_p", "0.05", "soft-contact rule: largest zero-load contact radius a0/r_p "
-        "(real silica at r_p = 1 um, Ad = 48: 0.014)",
+    // 0.03: the N = 1000 run-time-vs-error study (README, dem-pack benchmark) found Z
+    // 0.12-0.28 (4-6 sd) higher and phi 0.013-0.018 lower at a0/r_p = 0.05 than at 0.031;
+    // 0.03 is the stiffest setting affordable for every run (~2x the cost of 0.05).
+    num("a0_max", "r_p", "0.03", "soft-contact rule: largest zero-load contact radius a0/r_p "
+        "(real silica at r_p = 1 um, Ad = 48: 0.014; the study in README)",
         [](DemConfig& c, double x, const std::string& w) { c.a0_max_radii = positive(x, w, "a0_max"); });
     word("normal", "jkr", "normal part: jkr | hertz", [](DemConfig& c, const std::string& v) { c.normal = v; });
     word("damping", "tsuji", "damping part: tsuji | none", [](DemConfig& c, const std::string& v) { c.damping = v; });

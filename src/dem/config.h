@@ -33,7 +33,7 @@ struct DemConfig {
   double poisson = 0.17;          // nu, silica
   std::optional<double> work_adhesion;  // w (J/m^2); exclusive with ad
   std::optional<double> ad;       // Ad = w / (2 rho_p U0^2 R), R = r_p/2
-  double a0_max_radii = 0.05;     // soft-contact rule: largest a0/r_p allowed
+  double a0_max_radii = 0.03;     // soft-contact rule: largest a0/r_p allowed (study: README)
   // Contact parts (registry keywords) and parameters.
   std::string normal = "jkr", damping = "tsuji", sliding = "mindlin", rolling = "sds",
               twisting = "marshall";

@@ -33,6 +33,7 @@ DemConfig small(int n) {
   c.n = n;
   c.ad = 8.0;
   c.mu = 0.3;
+  c.a0_max_radii = 0.05;  // softer than the default: these tests check the protocol, fast
   return c;
 }
 }  // namespace

@@ -338,9 +338,10 @@ inline bool contact_law(const PairInput& in, const PairCoefficients& c, double d
 }  // namespace
 
 template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
-void Engine::pair_loop() {
+void Engine::pair_loop(bool team) {
   const double dt = s_.dt;
-  for_particles([&](std::size_t i) {
+  // No barrier when the floor loop follows: it writes other slots and ends with one.
+  for_particles_in_team(team, /*wait=*/!s_.floor, [&](std::size_t i) {
     const bool fi = n_frozen_ > 0 && frozen_[i];
     for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
       const std::uint32_t j = nbr_[e];
@@ -370,10 +371,10 @@ void Engine::pair_loop() {
 }
 
 template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
-void Engine::wall_loop() {
+void Engine::wall_loop(bool team) {
   const double dt = s_.dt;
   const Vec3 nw(0, 0, -1);  // from the particle to the floor
-  for_particles([&](std::size_t i) {
+  for_particles_in_team(team, /*wait=*/true, [&](std::size_t i) {
     if (frozen_[i]) return;
     PairState& st = wall_state_[i];
     const double delta = r_[i] - x_[i][2];
@@ -443,24 +444,41 @@ void Engine::accumulate(std::size_t i) {
   t_[i] = t;
 }
 
-void Engine::compute_forces() {
+void Engine::compute_forces(double kick) {
   if (needs_rebuild()) build_neighbours();
-  dispatch(pp_, [this]<bool A, bool D, bool S, bool R, bool T>() { pair_loop<A, D, S, R, T>(); });
-  if (s_.floor)
-    dispatch(pw_, [this]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(); });
-  for_particles([&](std::size_t i) {
-    if (frozen_[i]) {  // not integrated: no sum needed
-      f_[i].setZero();
-      t_[i].setZero();
-      return;
-    }
-    accumulate(i);
-  });
+  // Unsupported part combinations throw here, not inside the parallel region.
+  dispatch(pp_, []<bool A, bool D, bool S, bool R, bool T>() {});
+  dispatch(pw_, []<bool A, bool D, bool S, bool R, bool T>() {});
+  // One parallel region for the pair loop, the floor loop and the per-particle sums
+  // with the closing half kick (two OpenMP regions per step instead of five).
+  auto work = [&](bool team) {
+    dispatch(pp_, [&]<bool A, bool D, bool S, bool R, bool T>() { pair_loop<A, D, S, R, T>(team); });
+    if (s_.floor)
+      dispatch(pw_, [&]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(team); });
+    for_particles_in_team(team, /*wait=*/true, [&](std::size_t i) {
+      if (frozen_[i]) {  // not integrated: no sum needed
+        f_[i].setZero();
+        t_[i].setZero();
+        return;
+      }
+      accumulate(i);
+      if (kick != 0) {
+        v_[i] += kick * inv_m_[i] * f_[i];
+        w_[i] += kick * inv_i_[i] * t_[i];
+      }
+    });
+  };
+  if (s_.threads > 1 && x_.size() >= parallel_min_) {
+#pragma omp parallel num_threads(s_.threads)
+    work(true);
+  } else {
+    work(false);
+  }
   forces_valid_ = true;
 }
 
 void Engine::step() {
-  if (!forces_valid_) compute_forces();
+  if (!forces_valid_) compute_forces(0.0);
   const double dt = s_.dt, h = 0.5 * dt;
   for_particles([&](std::size_t i) {
     if (frozen_[i]) return;
@@ -474,11 +492,7 @@ void Engine::step() {
       if (x_[i][1] >= s_.box_y) x_[i][1] -= s_.box_y;
     }
   });
-  compute_forces();
-  for_particles([&](std::size_t i) {
-    v_[i] += h * inv_m_[i] * f_[i];
-    w_[i] += h * inv_i_[i] * t_[i];
-  });
+  compute_forces(h);  // forces at the new positions, then the second half kick
   time_ += dt;
   ++step_;
 }

@@ -128,7 +128,8 @@ class Engine {
   };
   void build_neighbours();
   bool needs_rebuild() const;
-  void compute_forces();
+  /// Forces at the current positions; then v += kick F/m, omega += kick T/I (0: none).
+  void compute_forces(double kick);
   /// body(i) for every particle: on s_.threads OpenMP threads from parallel_min_
   /// particles on, else a plain loop (an OpenMP region costs futex calls even when it
   /// runs on one thread: 5 per step, ~20 % of a one-thread run).
@@ -142,11 +143,26 @@ class Engine {
       for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
     }
   }
+  /// body(i) for every particle, shared among the threads of the enclosing parallel
+  /// region if `team` (with a barrier at the end if `wait`), else a plain loop.
+  template <class F>
+  void for_particles_in_team(bool team, bool wait, F&& body) {
+    const std::int64_t n = static_cast<std::int64_t>(x_.size());
+    if (!team) {
+      for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+    } else if (wait) {
+#pragma omp for schedule(static)
+      for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+    } else {
+#pragma omp for schedule(static) nowait
+      for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+    }
+  }
   void accumulate(std::size_t i);  // f_[i], t_[i] from the stored pair outputs
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
-  void pair_loop();
+  void pair_loop(bool team);
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
-  void wall_loop();
+  void wall_loop(bool team);
   Vec3 min_image(const Vec3& d) const;
   void form_contact(PairState& st, double ri, double rj, double inv_mi, double inv_mj,
                     const PairCoefficients& c) const;

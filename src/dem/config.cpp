@@ -115,7 +115,7 @@ const std::vector<KeyRow>& rows() {
     word("twisting", "marshall", "twisting part: marshall | none", [](DemConfig& c, const std::string& v) { c.twisting = v; });
     // e = 0.3: at 0.7 a sphere landing at U0 rebounds at 0.35 m/s and flies ~6 mm (150 H)
     // before it lands again, so a deposition takes ~0.1 s of flights and the pile is
-    // built by rebounds; at 0.3 spheres are captured on the pile at Ad >= 8 (DOCS-dem.md
+    // built by rebounds; at 0.3 spheres are captured on the pile at Ad >= 8 (README.md, dem-pack
     // study), as the paper's adhesion-controlled regime requires.
     num("e", "", "0.3", "restitution of a Hertz impact, sets the normal damping (0, 1]",
         [](DemConfig& c, double x, const std::string& w) { c.restitution = positive(x, w, "e"); });

@@ -14,7 +14,7 @@
 
 namespace pack::dem {
 
-/// Every input, SI units. Defaults and their sources are in config_keys() / DOCS-dem.md.
+/// Every input, SI units. Defaults and their sources are in config_keys() / README.md (dem-pack).
 struct DemConfig {
   // Scene and protocol (the paper: N = 1000, H = 80 r_p, L = 20 r_p, U0 = 0.5 m/s).
   std::int64_t n = 1000;          // number of spheres

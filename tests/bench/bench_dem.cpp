@@ -306,6 +306,10 @@ void error_study(std::int64_t n, int seeds, double ad, double mu, const StudySet
   DemConfig c0;
   c0.ad = ad;
   c0.mu = mu;
+  // E is varied around the soft-contact rule at a0/r_p = 0.05 (the default before this
+  // study; the default is now 0.03, i.e. about the "E x 4" setting), so the README's
+  // tables reproduce.
+  c0.a0_max_radii = 0.05;
   const Derived rule = derive(c0);
   std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = %g, "
               "mu_f = %g, e = %g, %d seeds; soft-contact rule E = %.3g Pa; bulk slab 2 r_p above "
@@ -315,10 +319,10 @@ void error_study(std::int64_t n, int seeds, double ad, double mu, const StudySet
               "Z sd | CPU s per run | steps per run | frozen at end | stopped at rest |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
-  std::vector<StudySetting> settings = {{"stiff reference", 4.0, 0.1, 0},
-                                        {"default", 1.0, 0.1, 0},
-                                        {"dt x2", 1.0, 0.2, 0},
-                                        {"freeze 6 r_p", 1.0, 0.1, 6},
+  std::vector<StudySetting> settings = {{"E x 4 (stiffest)", 4.0, 0.1, 0},
+                                        {"rule at a0 0.05", 1.0, 0.1, 0},
+                                        {"same, dt x 2", 1.0, 0.2, 0},
+                                        {"same, freezing", 1.0, 0.1, 6},
                                         {"E / 3", 1.0 / 3.0, 0.1, 0}};
   if (only) settings = {*only};  // one extra point
   for (const StudySetting& st : settings) {

@@ -312,7 +312,8 @@ void error_study(std::int64_t n, int seeds, double ad, double mu, const StudySet
   c0.a0_max_radii = 0.05;
   const Derived rule = derive(c0);
   std::printf("\n## 4. Run time against error: phi and Z of finished packings (N = %lld, Ad = %g, "
-              "mu_f = %g, e = %g, %d seeds; soft-contact rule E = %.3g Pa; bulk slab 2 r_p above "
+              "mu_f = %g, e = %g, %d seeds; soft-contact rule at a0/r_p = 0.05: E = %.3g Pa; "
+              "bulk slab 2 r_p above "
               "the floor to 2 r_p below the highest touching sphere)\n",
               static_cast<long long>(n), ad, mu, c0.restitution, seeds, rule.youngs_modulus);
   std::printf("| setting | E (Pa) | a0/r_p | dt / t_R | freeze depth / displacement (r_p) | phi mean | phi sd | Z mean | "

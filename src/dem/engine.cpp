@@ -16,6 +16,10 @@ namespace pack::dem {
 
 namespace k = kernel;
 
+namespace {
+void check_supported(const PairCoefficients& c);  // throws InternalError; after dispatch()
+}  // namespace
+
 Engine::Engine(const ContactModel& particle_model, const ContactModel& wall_model,
                const Material& particle, const Material& wall, const EngineSettings& s)
     : s_(s) {
@@ -31,6 +35,9 @@ Engine::Engine(const ContactModel& particle_model, const ContactModel& wall_mode
   if (s_.threads < 1) s_.threads = 1;
   pp_ = particle_model.resolve(particle, particle);
   pw_ = particle_model.mix(wall_model).resolve(particle, wall);
+  // Unsupported part combinations throw here, never inside the parallel force region.
+  check_supported(pp_);
+  if (s_.floor) check_supported(pw_);
 }
 
 void Engine::set_external_force(std::size_t i, const Vec3& f) {
@@ -413,6 +420,10 @@ void dispatch(const PairCoefficients& c, F&& f) {
       throw InternalError("unsupported contact-part combination mask " + std::to_string(mask));
   }
 }
+
+void check_supported(const PairCoefficients& c) {
+  dispatch(c, []<bool A, bool D, bool S, bool R, bool T>() {});
+}
 }  // namespace
 
 void Engine::accumulate(std::size_t i) {
@@ -446,9 +457,6 @@ void Engine::accumulate(std::size_t i) {
 
 void Engine::compute_forces(double kick) {
   if (needs_rebuild()) build_neighbours();
-  // Unsupported part combinations throw here, not inside the parallel region.
-  dispatch(pp_, []<bool A, bool D, bool S, bool R, bool T>() {});
-  dispatch(pw_, []<bool A, bool D, bool S, bool R, bool T>() {});
   // One parallel region for the pair loop, the floor loop and the per-particle sums
   // with the closing half kick (two OpenMP regions per step instead of five).
   auto work = [&](bool team) {

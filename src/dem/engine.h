@@ -135,12 +135,11 @@ class Engine {
   /// runs on one thread: 5 per step, ~20 % of a one-thread run).
   template <class F>
   void for_particles(F&& body) {
-    const std::int64_t n = static_cast<std::int64_t>(x_.size());
     if (s_.threads > 1 && x_.size() >= parallel_min_) {
-#pragma omp parallel for schedule(static) num_threads(s_.threads)
-      for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+#pragma omp parallel num_threads(s_.threads)
+      for_particles_in_team(true, true, body);
     } else {
-      for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+      for_particles_in_team(false, true, body);
     }
   }
   /// body(i) for every particle, shared among the threads of the enclosing parallel

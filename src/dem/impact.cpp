@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/errors.h"
+#include "core/format.h"
 #include "core/snapshot.h"
 #include "dem/contact_kernels.h"
 #include "dem/engine.h"
@@ -14,6 +15,7 @@ namespace pack::dem {
 ImpactOutcome simulate_impact(const ImpactSetup& s) {
   if (!(s.radius > 0) || !(s.density > 0) || !(s.speed > 0) || !(s.angle >= 0 && s.angle < 0.5 * std::numbers::pi))
     throw InputError("impact: radius, density and speed must be > 0 and the angle in [0, 90) degrees");
+  if (!(s.dt >= 0)) throw InputError("impact: the time step must be >= 0 (0: 1/200 of the contact time)");
   const bool adhesive = s.work_adhesion > 0;
   ParamMap rolling;
   rolling["theta_crit"] = s.theta_crit > 0 ? s.theta_crit : kDefaultThetaCrit;
@@ -40,7 +42,10 @@ ImpactOutcome simulate_impact(const ImpactSetup& s) {
   es.periodic_xy = false;
   es.floor = false;
   es.gravity = Vec3::Zero();
-  es.dt = t_ref / 200;
+  es.dt = s.dt > 0 ? s.dt : t_ref / 200;
+  if (t_ref / es.dt < 2)
+    throw InputError("impact: time step " + format_exact(es.dt) + " s is above half the contact time " +
+                     format_exact(t_ref) + " s");
   es.reduction = s.reduction;
   if (s.similarity)
     es.reduction.resting_age = 0;
@@ -56,7 +61,8 @@ ImpactOutcome simulate_impact(const ImpactSetup& s) {
   bool touched = false;
   std::int64_t first = -1;
   Vec3 n_touch = n0;
-  const std::int64_t limit = 100 * 200 + 400;  // 100 reference times after a touch
+  // 102 reference times after a touch (20400 steps at the default step).
+  const std::int64_t limit = static_cast<std::int64_t>(std::llround(102 * t_ref / es.dt));
   for (std::int64_t it = 0; it < 40 * limit; ++it) {
     e.step();
     const Vec3 d = e.positions()[1] - e.positions()[0];

@@ -27,6 +27,9 @@ struct ImpactSetup {
   /// target (speed and spin r below 1e-3 of the impact speed) or for at most this many
   /// r_p / speed; 0: stop at the capture. Measures the motion after the collision.
   double follow_capture = 0;
+  /// Time step (s); 0: 1/200 of the reference time below (the converged reference). A
+  /// packing's time step here measures what that step does to one collision.
+  double dt = 0;
 };
 
 /// What came out: captured (still touching after the observation time) or rebound with
@@ -46,9 +49,10 @@ struct ImpactOutcome {
   std::int64_t steps = 0;
 };
 
-/// Simulates the impact with a time step of 1/200 of the Hertz contact time (and of the
-/// JKR time sqrt(m delta_C / F_C)) of the simulated contact, for at most 100 contact
-/// times. Throws InputError for out-of-range setups.
+/// Simulates the impact with a time step of 1/200 (or `dt`) of the reference time, the
+/// larger of the Hertz contact time and the JKR time sqrt(m delta_C / F_C) of the simulated
+/// contact, for at most 102 reference times after the first touch. Throws InputError for
+/// out-of-range setups.
 ImpactOutcome simulate_impact(const ImpactSetup& s);
 
 }  // namespace pack::dem

@@ -6,8 +6,10 @@
 //     threads against `lmp` running the emitted input with exactly our injections;
 //  --impacts: the reduced-stiffness law at the level of one collision (restitution and
 //     spin of a sphere hitting a fixed sphere, f = 10 ... 1000 against the real material);
+//  --impacts-dt: the same collision at the packing's time steps against the converged one;
 //  --study N: phi and Z of finished packings over seeds at one (Ad, mu_f) for several
-//     settings (stiffness reductions, the old soft-contact rule, theta_crit, restitution).
+//     settings (stiffness reductions, the old soft-contact rule, theta_crit, restitution,
+//     injection interval).
 // CPU time is measured with getrusage (the machine may be shared: wall time would measure
 // the neighbours).
 #include <sys/resource.h>
@@ -320,6 +322,58 @@ void bench_impacts(double max_speed_u0) {
       }
 }
 
+// The packing's time step at the level of one collision: the same reduced-stiffness
+// contact (dem-pack's f) stepped at fractions of the Rayleigh time against its converged
+// outcome (1/200 of the contact time). The cost of a packing scales as 1/dt.
+void bench_impacts_dt(double max_speed_u0, const std::vector<double>& fractions) {
+  DemConfig c;
+  c.ad = 8;  // r_p = 1 um, as every Ad >= 0.16; t_R does not depend on w
+  const Derived d = derive(c);
+  const std::vector<double> speeds = {0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.4, 2.0, 3.0, 5.0};
+  std::printf("\n## Impacts: time step against the converged collision (sphere on a fixed sphere, "
+              "silica r_p = 1 um, f = %g, e = 0.5, theta_crit = 0.03; speeds 0.05-%g U0; t_R = %.4g s, "
+              "Hertz t_c at the landing speed = %.4g s)\n",
+              d.stiffness_reduction, max_speed_u0, d.rayleigh_time, d.hertz_time);
+  std::printf("largest |difference| of normal restitution, tangential ratio and spin from the same "
+              "contact at dt = t_c/200; 'capture mismatch' counts speeds where one captures and the "
+              "other rebounds\n| Ad (w) | mu_f | angle (deg) |");
+  for (double x : fractions) std::printf(" dt = %g t_R (t_c/%.0f) |", x, d.hertz_time / (x * d.rayleigh_time));
+  std::printf("\n|---|---|---|");
+  for (std::size_t k = 0; k < fractions.size(); ++k) std::printf("---|");
+  std::printf("\n");
+  for (double w : {0.005, 0.03})
+    for (double mu : {0.01, 0.3, 10.0})
+      for (double ang : {0.0, 30.0, 60.0}) {
+        std::vector<double> dev(fractions.size(), 0);
+        std::vector<int> mismatch(fractions.size(), 0);
+        for (double vu : speeds) {
+          if (vu > max_speed_u0 + 1e-12) continue;
+          ImpactSetup s;
+          s.work_adhesion = w;
+          s.mu_f = mu;
+          s.speed = vu * c.u0;
+          s.angle = ang * std::numbers::pi / 180;
+          s.reduction.factor = d.stiffness_reduction;
+          const ImpactOutcome ref = simulate_impact(s);
+          for (std::size_t q = 0; q < fractions.size(); ++q) {
+            s.dt = fractions[q] * d.rayleigh_time;
+            const ImpactOutcome o = simulate_impact(s);
+            if (o.captured != ref.captured) {
+              ++mismatch[q];
+              continue;
+            }
+            dev[q] = std::max({dev[q], std::fabs(o.normal_restitution - ref.normal_restitution),
+                               std::fabs(o.tangential_ratio - ref.tangential_ratio), std::fabs(o.spin - ref.spin)});
+          }
+        }
+        std::printf("| %g (%g mJ/m^2) | %g | %g |", w / 625e-6, w * 1e3, mu, ang);
+        for (std::size_t q = 0; q < fractions.size(); ++q)
+          std::printf(mismatch[q] ? " %.3f (%d capture mismatch) |" : " %.3f |", dev[q], mismatch[q]);
+        std::printf("\n");
+        std::fflush(stdout);
+      }
+}
+
 std::vector<double> parse_list(const std::string& s) {
   std::vector<double> v;
   std::stringstream ss(s);
@@ -341,6 +395,8 @@ int main(int argc, char** argv) {
       ("steps-large", po::value<std::int64_t>()->default_value(6000), "steps of the N = 1e4 throughput run")
       ("no-lammps", "skip the LAMMPS comparisons")
       ("impacts", po::value<double>()->implicit_value(5.0), "only the impact table, speeds up to this x U0")
+      ("impacts-dt", po::value<std::string>()->implicit_value("0.05,0.1,0.15,0.2,0.3"),
+       "only the time-step impact table at these time steps (fractions of the Rayleigh time)")
       ("study", po::value<std::int64_t>(), "only the packing study with N spheres")
       ("seeds", po::value<int>()->default_value(3), "packing study: seeds per setting")
       ("first-seed", po::value<int>()->default_value(1), "packing study: seeds first-seed, first-seed + 1, ...")
@@ -351,6 +407,10 @@ int main(int argc, char** argv) {
       ("sensitivity", "packing study: theta_crit x 1/4, 1, 4 and restitution 0.3, 0.5, 0.7 at the default f")
       ("restitutions", po::value<std::string>(), "packing study: also these restitutions e, e.g. 0.1,0.2")
       ("theta-factors", po::value<std::string>(), "packing study: also theta_crit times these, e.g. 0.25,4")
+      ("dt-rayleighs", po::value<std::string>(), "packing study: also these time steps, fractions of the "
+                                                   "Rayleigh time, e.g. 0.15,0.2 (default 0.1)")
+      ("intervals", po::value<std::string>(), "packing study: also the injection interval times these, e.g. 0.25,0.5 "
+                                                "(of the default 2 r_p/U0)")
       ("keep", po::value<std::string>(), "packing study: write every finished packing as H5MD into this "
        "directory (<setting>_s<seed>.h5), for voro-analyze");
   po::variables_map vm;
@@ -363,7 +423,7 @@ int main(int argc, char** argv) {
   }
   if (vm.count("help")) {
     std::cout << o << "\nExamples:\n  bench_dem --steps 100000 --steps-large 4000\n"
-              << "  bench_dem --impacts\n  bench_dem --study 1000 --seeds 3 --ad 8 --mu-f 10 --factors 30,100,300,1000 --old-rule\n";
+              << "  bench_dem --impacts\n  bench_dem --impacts-dt 0.1,0.2\n  bench_dem --study 1000 --seeds 3 --ad 8 --mu-f 10 --factors 30,100,300,1000 --old-rule\n";
     return 0;
   }
   const std::string root = (std::filesystem::temp_directory_path() / ("bench_dem_" + std::to_string(getpid()))).string();
@@ -371,6 +431,10 @@ int main(int argc, char** argv) {
   std::printf("# bench_dem (work directory %s)\n", root.c_str());
   if (vm.count("impacts")) {
     bench_impacts(vm["impacts"].as<double>());
+    return 0;
+  }
+  if (vm.count("impacts-dt")) {
+    bench_impacts_dt(5.0, parse_list(vm["impacts-dt"].as<std::string>()));
     return 0;
   }
   if (vm.count("study")) {  // only the (long) packing study
@@ -391,6 +455,13 @@ int main(int argc, char** argv) {
     if (vm.count("restitutions"))
       for (double e : parse_list(vm["restitutions"].as<std::string>()))
         settings.push_back({"e = " + pack::format_exact(e), [e](DemConfig& c) { c.restitution = e; }});
+    if (vm.count("dt-rayleighs"))
+      for (double x : parse_list(vm["dt-rayleighs"].as<std::string>()))
+        settings.push_back({"dt = " + pack::format_exact(x) + " t_R", [x](DemConfig& c) { c.dt_rayleigh = x; }});
+    if (vm.count("intervals"))
+      for (double x : parse_list(vm["intervals"].as<std::string>()))
+        settings.push_back({"interval x " + pack::format_exact(x),
+                            [x](DemConfig& c) { c.interval = x * 2 * derive(c).r_p / c.u0; }});
     if (settings.empty() || vm.count("sensitivity")) settings.insert(settings.begin(), {"defaults", [](DemConfig&) {}});
     packing_study(vm["study"].as<std::int64_t>(), vm["seeds"].as<int>(), vm["ad"].as<double>(),
                   vm["mu-f"].as<double>(), settings, vm.count("keep") ? vm["keep"].as<std::string>() : "",

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/errors.h"
 #include "dem/contact_kernels.h"
 #include "dem/impact.h"
 
@@ -162,4 +163,48 @@ TEST(ReducedStiffness, CapturedSphereRollsAsFarAsTheRealOneOnlyWithRestingResist
               "resistances), %.4f rad (earlier law)\n", worst_new, worst_old);
   EXPECT_LT(worst_new, 0.01);
   EXPECT_GT(worst_old, 0.05);
+}
+
+// The time step of the collision (ImpactSetup::dt), which bench_dem --impacts-dt uses to
+// measure what a packing's step does to one collision.
+TEST(ImpactTimeStep, ElasticHertzImpactKeepsItsClosedFormsAtACoarseStep) {
+  // No adhesion, no damping: e_n = 1 and the contact lasts the Hertz time (m_eff = m for a
+  // sphere on a fixed sphere, R = r/2) to within the step's discretisation.
+  ImpactSetup s;
+  s.work_adhesion = 0;
+  s.restitution = 1;
+  s.mu_f = 0;
+  s.speed = kU0;
+  const double r = s.radius, m = s.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double tc = k::hertz_contact_time(m, 0.5 * r, k::effective_modulus(70e9, 0.17, 70e9, 0.17), s.speed);
+  for (double steps : {200.0, 40.0, 20.0}) {
+    s.dt = tc / steps;
+    const ImpactOutcome o = simulate_impact(s);
+    ASSERT_FALSE(o.captured) << steps;
+    EXPECT_NEAR(o.normal_restitution, 1.0, 2.0 / (steps * steps)) << steps;
+    EXPECT_NEAR(o.contact_time, tc, 1.01 * s.dt) << steps;
+  }
+}
+
+TEST(ImpactTimeStep, ConvergesAndRefusesAStepAboveHalfTheContact) {
+  // The adhesive, damped impact at U0 (Ad = 48 at r_p = 1 um) approaches the reference
+  // (1/200 of the contact time) as the step shrinks; a step too large is an input error.
+  ImpactSetup s;
+  s.speed = kU0;
+  s.reduction.factor = 100;
+  const double ref = simulate_impact(s).normal_restitution;
+  const double tc = k::hertz_contact_time(s.density * 4.0 / 3.0 * std::numbers::pi * 1e-18, 0.5e-6,
+                                          k::effective_modulus(0.7e9, 0.17, 0.7e9, 0.17), s.speed);
+  double previous = 1;
+  for (double steps : {10.0, 40.0, 160.0}) {
+    s.dt = tc / steps;
+    const double dev = std::fabs(simulate_impact(s).normal_restitution - ref);
+    EXPECT_LT(dev, previous) << steps;
+    previous = dev;
+  }
+  EXPECT_LT(previous, 0.005);
+  s.dt = -1e-9;
+  EXPECT_THROW(simulate_impact(s), pack::InputError);
+  s.dt = 100 * tc;
+  EXPECT_THROW(simulate_impact(s), pack::InputError);
 }

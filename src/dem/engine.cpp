@@ -252,10 +252,11 @@ void Engine::build_neighbours() {
     rows_.resize(std::max<std::size_t>(rows_.size(), static_cast<std::size_t>(team_size())));
     new_start_.assign(n + 1, 0);
   }  // implicit barrier: grid and work arrays ready
-  // Each thread its block of rows (those of its pairs), into its own buffer.
+  // Each thread an equal block of rows, into its own buffer (building a row costs about the
+  // same for every particle: its cells' scan and a sort).
   const std::size_t tid = static_cast<std::size_t>(team_rank());
   std::size_t i0, i1;
-  team_block(i0, i1);
+  particle_block(i0, i1);
   std::vector<std::uint32_t>& mine = rows_[tid];
   mine.clear();
   for (std::size_t i = i0; i < i1; ++i) {
@@ -267,10 +268,16 @@ void Engine::build_neighbours() {
 #pragma omp single
   {
     std::partial_sum(new_start_.begin(), new_start_.end(), new_start_.begin());
+    // Sizes only: each thread writes every entry of its rows below (a serial fill of the
+    // ~1 MB of states was the largest serial part of a rebuild).
     new_nbr_.resize(new_start_[n]);
-    new_state_.assign(new_start_[n], PairState{});
+    new_state_.resize(new_start_[n]);
+    out_.resize(new_start_[n]);
   }  // implicit barrier
   std::copy(mine.begin(), mine.end(), new_nbr_.begin() + new_start_[i0]);
+  std::fill(new_state_.begin() + new_start_[i0], new_state_.begin() + new_start_[i1], PairState{});
+  std::fill(out_.begin() + new_start_[i0], out_.begin() + new_start_[i1],
+            PairOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   // Carry the history of existing entries over (merge of sorted rows). Active contacts are
   // inside the cutoff, so none is lost.
   const std::size_t old_rows = row_start_.empty() ? 0 : row_start_.size() - 1;
@@ -306,8 +313,7 @@ void Engine::finish_rebuild() {
   ++rebuilds_;
   row_start_.swap(new_start_);
   nbr_.swap(new_nbr_);
-  state_.swap(new_state_);
-  out_.assign(nbr_.size(), PairOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  state_.swap(new_state_);  // out_ was sized and zeroed with the rows
   // Transposed index for the deterministic per-particle sums.
   col_start_.assign(n + 1, 0);
   for (std::uint32_t j : nbr_) ++col_start_[j + 1];
@@ -332,17 +338,27 @@ void Engine::team_block(std::size_t& i0, std::size_t& i1) const {
   }
 }
 
+void Engine::particle_block(std::size_t& i0, std::size_t& i1) const {
+  const std::size_t n = x_.size(), nt = static_cast<std::size_t>(team_size()),
+                    t = static_cast<std::size_t>(team_rank());
+  i0 = n * t / nt;
+  i1 = n * (t + 1) / nt;
+}
+
 void Engine::split_pair_rows() {
-  // Rows hold j > i, so the oldest particles' rows are the longest: equal numbers of rows
-  // per thread left one thread with most of the pairs. Split by work instead, in units of
-  // a list entry's distance test (measured with perf on a deposition): an active contact
-  // 20 more (the contact law), a particle 10 (drift, sums, floor: team_block).
+  // Rows hold j > i, so the oldest particles' rows are the longest, and the oldest touch
+  // the floor: equal numbers of rows per thread left one thread with most of the pairs
+  // and every floor contact. Split the pair and floor loops (one phase, one barrier) by
+  // their work instead, in units of a list entry's distance test (set from per-thread
+  // timings of a deposition at Ad 48, mu_f 10, 550 spheres): an active contact 20 more
+  // (the contact law), a floor contact 40, a row 2.
   const std::size_t n = row_start_.size() - 1, nt = static_cast<std::size_t>(std::max(1, s_.threads));
   std::vector<double>& work = split_work_;
   work.assign(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    double w = 10;
+    double w = 2;
     for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) w += state_[e].active ? 21 : 1;
+    if (s_.floor && wall_state_[i].active) w += 40;
     work[i + 1] = work[i] + w;
   }
   pair_split_.assign(nt + 1, n);
@@ -533,7 +549,10 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
 void Engine::wall_loop(bool team) {
   const double dt = s_.dt;
   const Vec3 nw(0, 0, -1);  // from the particle to the floor
-  for_particles_in_team(team, /*wait=*/true, [&](std::size_t i) {
+  // The floor contacts of the thread's pair block (split_pair_rows counts them).
+  std::size_t i0 = 0, i1 = x_.size();
+  if (team) team_block(i0, i1);
+  auto contact = [&](std::size_t i) {
     if (frozen_[i]) return;
     PairState& st = wall_state_[i];
     const double delta = r_[i] - x_[i][2];
@@ -552,7 +571,11 @@ void Engine::wall_loop(bool team) {
     PairOut& o = wall_out_[i];
     contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pw_, dt, st, o.force, o.torque_i,
                                                     o.torque_j);
-  });
+  };
+  for (std::size_t i = i0; i < i1; ++i) contact(i);
+  if (team) {
+#pragma omp barrier
+  }
 }
 
 namespace {

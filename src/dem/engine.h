@@ -202,17 +202,20 @@ class Engine {
       for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
     } else {
       std::size_t i0, i1;
-      team_block(i0, i1);
+      particle_block(i0, i1);
       for (std::size_t i = i0; i < i1; ++i) body(i);
       if (wait) {
 #pragma omp barrier
       }
     }
   }
-  /// The calling thread's particles: the block of the pair rows it owns (split_pair_rows),
-  /// so that a thread drifts and sums the particles whose pairs it computes (their data
-  /// stays in its cache), or equal blocks while no split fits.
+  /// The calling thread's pair rows and floor contacts: its block of split_pair_rows, or
+  /// equal blocks while no split fits.
   void team_block(std::size_t& i0, std::size_t& i1) const;
+  /// The calling thread's particles for the drift and the sums, whose cost is nearly the
+  /// same per particle: equal blocks. (Using the pair blocks here left the thread with the
+  /// light, young rows most of the particles; measured: 20 % of a two-thread step waiting.)
+  void particle_block(std::size_t& i0, std::size_t& i1) const;
   void accumulate(std::size_t i);  // f_[i], t_[i] from the stored pair outputs
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
   void pair_loop(bool team);

@@ -408,8 +408,10 @@ struct PairInput {
 
 /// The contact law of one pair, composed at compile time: parts switched off cost nothing.
 /// Returns false if the contact broke (state reset). Writes the force on i and torques.
+/// Everything it calls is inlined (flatten): GCC otherwise kept a 3-vector update as a
+/// call, 7 % of a deposition; one thread is 9 % faster, with the same bits (no FMA).
 template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
-inline bool contact_law(const PairInput& in, const PairCoefficients& c, double dt, PairState& st,
+[[gnu::flatten]] inline bool contact_law(const PairInput& in, const PairCoefficients& c, double dt, PairState& st,
                         Vec3& force_i, Vec3& torque_i, Vec3& torque_j) {
   double a, f_ne;
   std::uint32_t flags = 0;

@@ -11,7 +11,7 @@ set xlabel '{/Symbol w}_s Z^{/Symbol g}'
 set ylabel 'P_>({/Symbol w}_s)'
 set yrange [1e-3:1.2]
 plot 'collapse_0_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit, Ad=8', \
-     'collapse_0.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 4.12', \
+     'collapse_0.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 4.172', \
      'collapse_0.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 3.255'
 set terminal svg size 900,600 enhanced
 set output out.'.svg'

@@ -333,8 +333,7 @@ void Engine::team_block(std::size_t& i0, std::size_t& i1) const {
     i0 = pair_split_[t];
     i1 = pair_split_[t + 1];
   } else {
-    i0 = n * t / nt;
-    i1 = n * (t + 1) / nt;
+    particle_block(i0, i1);
   }
 }
 

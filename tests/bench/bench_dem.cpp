@@ -275,36 +275,31 @@ void packing_study(std::int64_t n, int seeds, double ad, double mu, const std::v
   }
 }
 
-// The reduced-stiffness law for one collision: largest deviation from the real material
-// (f = 1) of the normal restitution, tangential velocity ratio and spin over impact speeds
-// 0.05 ... 5 U0, per angle, friction and reduction factor; capture must agree.
-void bench_impacts(double max_speed_u0) {
-  const std::vector<double> factors = {10, 30, 100, 300, 1000};
+// The rows of an impact table, one per (w, mu_f, angle): for each column q, the largest
+// |difference| of normal restitution, tangential ratio and spin between the collision
+// `vary(s, q)` makes of the setup and the setup itself, over impact speeds up to
+// max_speed_u0 x U0; speeds where one captures and the other rebounds are counted instead.
+void impact_rows(double max_speed_u0, const std::vector<double>& angles, std::size_t columns,
+                 const std::function<void(ImpactSetup&)>& reference,
+                 const std::function<void(ImpactSetup&, std::size_t)>& vary) {
+  const double u0 = DemConfig{}.u0;
   const std::vector<double> speeds = {0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.4, 2.0, 3.0, 5.0};
-  std::printf("\n## Impacts: reduced stiffness against the real material (sphere on a fixed sphere, "
-              "silica r_p = 1 um, e = 0.5, theta_crit = 0.03; speeds 0.05-%g U0)\n", max_speed_u0);
-  std::printf("largest |difference| of normal restitution, tangential ratio and spin; 'capture "
-              "mismatch' counts speeds where one captures and the other rebounds\n");
-  std::printf("| Ad (w) | mu_f | angle (deg) |");
-  for (double f : factors) std::printf(" f = %g |", f);
-  std::printf("\n|---|---|---|");
-  for (std::size_t k = 0; k < factors.size(); ++k) std::printf("---|");
-  std::printf("\n");
   for (double w : {0.005, 0.03})
     for (double mu : {0.01, 0.3, 10.0})
-      for (double ang : {0.0, 30.0, 45.0, 60.0}) {
-        std::vector<double> dev(factors.size(), 0);
-        std::vector<int> mismatch(factors.size(), 0);
+      for (double ang : angles) {
+        std::vector<double> dev(columns, 0);
+        std::vector<int> mismatch(columns, 0);
         for (double vu : speeds) {
           if (vu > max_speed_u0 + 1e-12) continue;
           ImpactSetup s;
           s.work_adhesion = w;
           s.mu_f = mu;
-          s.speed = vu * 0.5;
+          s.speed = vu * u0;
           s.angle = ang * std::numbers::pi / 180;
+          reference(s);
           const ImpactOutcome ref = simulate_impact(s);
-          for (std::size_t q = 0; q < factors.size(); ++q) {
-            s.reduction.factor = factors[q];
+          for (std::size_t q = 0; q < columns; ++q) {
+            vary(s, q);
             const ImpactOutcome o = simulate_impact(s);
             if (o.captured != ref.captured) {
               ++mismatch[q];
@@ -315,11 +310,29 @@ void bench_impacts(double max_speed_u0) {
           }
         }
         std::printf("| %g (%g mJ/m^2) | %g | %g |", w / 625e-6, w * 1e3, mu, ang);
-        for (std::size_t q = 0; q < factors.size(); ++q)
+        for (std::size_t q = 0; q < columns; ++q)
           std::printf(mismatch[q] ? " %.3f (%d capture mismatch) |" : " %.3f |", dev[q], mismatch[q]);
         std::printf("\n");
         std::fflush(stdout);
       }
+}
+
+// The reduced-stiffness law for one collision: largest deviation from the real material
+// (f = 1) of the normal restitution, tangential velocity ratio and spin over impact speeds
+// 0.05 ... 5 U0, per angle, friction and reduction factor; capture must agree.
+void bench_impacts(double max_speed_u0) {
+  const std::vector<double> factors = {10, 30, 100, 300, 1000};
+  std::printf("\n## Impacts: reduced stiffness against the real material (sphere on a fixed sphere, "
+              "silica r_p = 1 um, e = 0.5, theta_crit = 0.03; speeds 0.05-%g U0)\n", max_speed_u0);
+  std::printf("largest |difference| of normal restitution, tangential ratio and spin; 'capture "
+              "mismatch' counts speeds where one captures and the other rebounds\n");
+  std::printf("| Ad (w) | mu_f | angle (deg) |");
+  for (double f : factors) std::printf(" f = %g |", f);
+  std::printf("\n|---|---|---|");
+  for (std::size_t k = 0; k < factors.size(); ++k) std::printf("---|");
+  std::printf("\n");
+  impact_rows(max_speed_u0, {0.0, 30.0, 45.0, 60.0}, factors.size(), [](ImpactSetup&) {},
+              [&](ImpactSetup& s, std::size_t q) { s.reduction.factor = factors[q]; });
 }
 
 // The packing's time step at the level of one collision: the same reduced-stiffness
@@ -329,7 +342,6 @@ void bench_impacts_dt(double max_speed_u0, const std::vector<double>& fractions)
   DemConfig c;
   c.ad = 8;  // r_p = 1 um, as every Ad >= 0.16; t_R does not depend on w
   const Derived d = derive(c);
-  const std::vector<double> speeds = {0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.4, 2.0, 3.0, 5.0};
   std::printf("\n## Impacts: time step against the converged collision (sphere on a fixed sphere, "
               "silica r_p = 1 um, f = %g, e = 0.5, theta_crit = 0.03; speeds 0.05-%g U0; t_R = %.4g s, "
               "Hertz t_c at the landing speed = %.4g s)\n",
@@ -341,37 +353,9 @@ void bench_impacts_dt(double max_speed_u0, const std::vector<double>& fractions)
   std::printf("\n|---|---|---|");
   for (std::size_t k = 0; k < fractions.size(); ++k) std::printf("---|");
   std::printf("\n");
-  for (double w : {0.005, 0.03})
-    for (double mu : {0.01, 0.3, 10.0})
-      for (double ang : {0.0, 30.0, 60.0}) {
-        std::vector<double> dev(fractions.size(), 0);
-        std::vector<int> mismatch(fractions.size(), 0);
-        for (double vu : speeds) {
-          if (vu > max_speed_u0 + 1e-12) continue;
-          ImpactSetup s;
-          s.work_adhesion = w;
-          s.mu_f = mu;
-          s.speed = vu * c.u0;
-          s.angle = ang * std::numbers::pi / 180;
-          s.reduction.factor = d.stiffness_reduction;
-          const ImpactOutcome ref = simulate_impact(s);
-          for (std::size_t q = 0; q < fractions.size(); ++q) {
-            s.dt = fractions[q] * d.rayleigh_time;
-            const ImpactOutcome o = simulate_impact(s);
-            if (o.captured != ref.captured) {
-              ++mismatch[q];
-              continue;
-            }
-            dev[q] = std::max({dev[q], std::fabs(o.normal_restitution - ref.normal_restitution),
-                               std::fabs(o.tangential_ratio - ref.tangential_ratio), std::fabs(o.spin - ref.spin)});
-          }
-        }
-        std::printf("| %g (%g mJ/m^2) | %g | %g |", w / 625e-6, w * 1e3, mu, ang);
-        for (std::size_t q = 0; q < fractions.size(); ++q)
-          std::printf(mismatch[q] ? " %.3f (%d capture mismatch) |" : " %.3f |", dev[q], mismatch[q]);
-        std::printf("\n");
-        std::fflush(stdout);
-      }
+  impact_rows(max_speed_u0, {0.0, 30.0, 60.0}, fractions.size(),
+              [&](ImpactSetup& s) { s.reduction.factor = d.stiffness_reduction; },
+              [&](ImpactSetup& s, std::size_t q) { s.dt = fractions[q] * d.rayleigh_time; });
 }
 
 std::vector<double> parse_list(const std::string& s) {

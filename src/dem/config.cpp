@@ -180,6 +180,16 @@ const std::vector<KeyRow>& rows() {
     num("freeze-displacement", "r_p", "1e-4", "work-skipping: a sphere displaced by this much "
         "since the previous check is moving",
         [](DemConfig& c, double x, const std::string& w) { c.freeze_displacement = positive(x, w, "freeze-displacement"); });
+    word("pile-sleep", "on", "work-skipping after the last injection: while the pile is at "
+         "rest by the stop rule (its spheres below --rest-speed, its mean kinetic energy below "
+         "--rest-energy, no contact at a limit) and only spheres that have not landed move, far "
+         "above it, the pile is not integrated; it wakes, exactly as it slept, before any of "
+         "them can reach it (src/dem/README.md, 'The sleeping pile'); not with --freeze-depth | off",
+         [](DemConfig& c, const std::string& v) {
+           if (v != "on" && v != "off")
+             throw InputError("--pile-sleep: expected 'on' or 'off', found '" + v + "'");
+           c.pile_sleep = v == "on";
+         });
     num("max-steps", "", "0 (none)", "step limit (a run stopped by it exits 7)",
         [](DemConfig& c, double x, const std::string& w) { c.max_steps = integer(x, w, "max-steps", 0); });
     num("max-time", "s", "0 (none)", "simulated-time limit (a run stopped by it exits 7)",
@@ -477,6 +487,7 @@ std::map<std::string, std::string> run_metadata(const DemConfig& c, const Derive
   put("rest_window", d.rest_window);
   put("freeze_depth", c.freeze_depth);
   put("freeze_displacement", c.freeze_displacement);
+  m["pile_sleep"] = c.pile_sleep ? "on" : "off";
   m["contact_criterion"] = "JKR contact list of the DEM (contacts persist to delta = -delta_C)";
   for (const auto& kv : make_models(c, d).particle.describe()) m[kv.first] = kv.second;
   return m;

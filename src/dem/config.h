@@ -66,6 +66,8 @@ struct DemConfig {
   double freeze_depth = 0;        // work-skipping: freeze resting spheres this many r_p
                                   // below the lowest moving one (0: off); see Engine
   double freeze_displacement = 1e-4;  // "moving": displaced by this x r_p per check
+  bool pile_sleep = true;         // work-skipping: a pile at rest sleeps while spheres that
+                                  // have not landed fly above it (Deposition)
   std::int64_t max_steps = 0;     // step limit (0: none)
   double max_time = 0;            // simulated-time limit (s; 0: none)
   std::uint64_t seed = 1;

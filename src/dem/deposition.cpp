@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -79,11 +80,15 @@ void Deposition::try_insert() {
   }
 }
 
+double Deposition::rest_energy_limit() const {
+  const double m = config_.rho_p * 4.0 / 3.0 * std::numbers::pi * std::pow(derived_.r_p, 3);
+  return config_.rest_energy * 0.5 * m * config_.u0 * config_.u0;
+}
+
 double Deposition::distance_to_rest() const {
   const EnergyReport e = engine_->energy();
   const double v_lim = config_.rest_speed * config_.u0;
-  const double m = config_.rho_p * 4.0 / 3.0 * std::numbers::pi * std::pow(derived_.r_p, 3);
-  const double ke_lim = config_.rest_energy * 0.5 * m * config_.u0 * config_.u0;
+  const double ke_lim = rest_energy_limit();
   const double mean_ke = (e.kinetic_translation + e.kinetic_rotation) /
                          static_cast<double>(std::max<std::size_t>(1, engine_->size()));
   return std::max({e.max_speed / v_lim, e.max_surface_speed / v_lim, mean_ke / ke_lim});
@@ -104,15 +109,11 @@ void Deposition::check_stall(double distance) {
   }
 }
 
-bool Deposition::network_at_rest() {
-  if (derived_.rest_window <= 0) return false;
-  const std::vector<Contact> cs = engine_->contacts();
-  const std::size_t n = engine_->size();
-  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
-  pairs.reserve(cs.size());
-  bool quiet = true;
-  // Union-find over the contacts, the floor as node n: every sphere must hang on the floor
-  // through contacts (a pair flying after a rebound keeps its one contact, too).
+namespace {
+// Which spheres hang on the floor through contacts (1) and which do not (0): union-find over
+// the contacts with the floor as node n. A pair flying after a rebound keeps its one
+// contact, so "touches something" is not enough.
+std::vector<std::uint8_t> held_by_floor(const std::vector<Contact>& cs, std::size_t n) {
   std::vector<std::size_t> root(n + 1);
   for (std::size_t i = 0; i <= n; ++i) root[i] = i;
   auto find = [&](std::size_t i) {
@@ -120,12 +121,33 @@ bool Deposition::network_at_rest() {
     return i;
   };
   for (const Contact& c : cs) {
-    if (c.flags & (kContactSliding | kContactRolling | kContactTwisting)) quiet = false;
     const std::size_t i = static_cast<std::size_t>(c.i), j = c.j >= 0 ? static_cast<std::size_t>(c.j) : n;
     root[find(i)] = find(j);
+  }
+  std::vector<std::uint8_t> held(n);
+  const std::size_t floor = find(n);
+  for (std::size_t i = 0; i < n; ++i) held[i] = find(i) == floor ? 1 : 0;
+  return held;
+}
+
+constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling | kContactTwisting;
+}  // namespace
+
+bool Deposition::network_at_rest() {
+  if (derived_.rest_window <= 0) return false;
+  const std::vector<Contact> cs = engine_->contacts();
+  const std::size_t n = engine_->size();
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  pairs.reserve(cs.size());
+  bool quiet = true;
+  for (const Contact& c : cs) {
+    if (c.flags & kAtLimit) quiet = false;
     pairs.emplace_back(c.i, c.j);
   }
-  for (std::size_t i = 0; i < n && quiet; ++i) quiet = find(i) == find(n);
+  if (quiet) {
+    const std::vector<std::uint8_t> held = held_by_floor(cs, n);
+    quiet = std::find(held.begin(), held.end(), 0) == held.end();
+  }
   const double t = engine_->time();
   if (!quiet) {
     network_since_ = -1;
@@ -159,6 +181,65 @@ std::int64_t steps_until(double t, double dt, std::int64_t cap, F&& reached) {
 }
 }  // namespace
 
+double Deposition::sleep_reach() const {
+  // How far a sphere that has not landed can move towards the pile before the next check:
+  // twice the fastest one's speed (a collision between two of them can add their speeds)
+  // plus what gravity adds, doubled again as a margin.
+  const Engine& e = *engine_;
+  double v_max = 0;
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (!e.frozen(i)) v_max = std::max(v_max, e.velocities()[i].norm());
+  const double t = static_cast<double>(config_.check_every) * derived_.dt;
+  return 2 * (2 * v_max * t + derived_.gravity_sim * t * t);
+}
+
+void Deposition::update_sleep() {
+  if (!config_.pile_sleep || config_.freeze_depth > 0 || inserted_ < config_.n) return;
+  Engine& e = *engine_;
+  const std::size_t n = e.size();
+  const auto& x = e.positions();
+  const auto& r = e.radii();
+  // Lowest point of a moving sphere above the highest point of the pile.
+  auto clearance = [&](const std::vector<std::uint8_t>& pile) {
+    double top = 0, low = INFINITY;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (pile[i]) top = std::max(top, x[i][2] + r[i]);
+      else low = std::min(low, x[i][2] - r[i]);
+    }
+    return low - top;
+  };
+  if (e.frozen_count() > 0) {  // asleep: wake before a moving sphere can reach the pile
+    std::vector<std::uint8_t> pile(n);
+    for (std::size_t i = 0; i < n; ++i) pile[i] = e.frozen(i) ? 1 : 0;
+    if (clearance(pile) <= sleep_reach()) e.wake_all();
+    return;
+  }
+  const std::vector<Contact> cs = e.contacts();
+  for (const Contact& c : cs)
+    if (c.flags & kAtLimit) return;  // something slides, rolls or twists: not at rest
+  const std::vector<std::uint8_t> pile = held_by_floor(cs, n);
+  std::size_t held = 0, moving = 0;
+  double ke = 0;
+  const double v_lim = config_.rest_speed * config_.u0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!pile[i]) {
+      ++moving;
+      continue;
+    }
+    ++held;
+    const Vec3& v = e.velocities()[i];
+    const Vec3& w = e.angular_velocities()[i];
+    if (v.norm() >= v_lim || w.norm() * r[i] >= v_lim) return;
+    ke += e.translational_energy(i) + e.rotational_energy(i);
+  }
+  if (moving == 0 || held == 0) return;
+  if (ke / static_cast<double>(held) >= rest_energy_limit()) return;
+  // Twice the wake distance, so that a pile does not fall asleep just to be woken.
+  if (clearance(pile) <= 2 * sleep_reach()) return;
+  e.freeze(pile);
+  ++sleeps_;
+}
+
 StopReason Deposition::advance(std::int64_t steps) {
   const double dt = derived_.dt;
   std::int64_t done = 0;
@@ -181,13 +262,16 @@ StopReason Deposition::advance(std::int64_t steps) {
     if (config_.max_time > 0)
       chunk = std::max<std::int64_t>(1, std::min(chunk, 1 + steps_until(engine_->time() + dt, dt, chunk,
                                                  [&](double t) { return t >= config_.max_time; })));
+    const bool asleep = config_.freeze_depth <= 0 && engine_->frozen_count() > 0;
     engine_->advance(chunk);
     done += chunk;
+    if (asleep) slept_steps_ += chunk;
     const std::int64_t now = engine_->steps();
     if (now % config_.check_every == 0) {
       engine_->check_finite();
       if (config_.freeze_depth > 0)
         engine_->update_frozen(config_.freeze_depth * derived_.r_p, config_.freeze_displacement * derived_.r_p);
+      update_sleep();
       const double dist = distance_to_rest();
       if (inserted_ >= config_.n && dist < 1) {
         status_ = StopReason::AtRest;
@@ -202,6 +286,8 @@ StopReason Deposition::advance(std::int64_t steps) {
       status_ = StopReason::StepLimit;
     if (status_ == StopReason::Running && config_.max_time > 0 && engine_->time() >= config_.max_time)
       status_ = StopReason::TimeLimit;
+    // A run that ends leaves no sphere asleep (the snapshot and a resumed run see it whole).
+    if (status_ != StopReason::Running && config_.freeze_depth <= 0) engine_->wake_all();
   }
   return status_;
 }
@@ -235,6 +321,8 @@ Snapshot Deposition::snapshot() const {
   s.set_meta("steps", static_cast<double>(e.steps()));
   s.set_meta("simulated_time", e.time());
   s.set_meta("frozen_at_end", static_cast<double>(e.frozen_count()));
+  s.set_meta("pile_sleeps", static_cast<double>(sleeps_));
+  s.set_meta("pile_sleep_steps", static_cast<double>(slept_steps_));
   // The engine sets every ContactFlag itself, so analyses may trust the flags instead of
   // recomputing thresholds (and learn the rolling/twisting fractions).
   s.set_meta("contact_flags", std::string("present"));
@@ -243,9 +331,12 @@ Snapshot Deposition::snapshot() const {
 }
 
 namespace {
-std::string config_signature(const DemConfig& c, const Derived& d) {
+constexpr char kSleepTag[8] = {'p', 'i', 'l', 'e', 's', 'l', 'p', '1'};
+
+std::string config_signature(const DemConfig& c, const Derived& d, bool with_sleep = true) {
   std::string sig;
-  for (const auto& [k, v] : run_metadata(c, d)) sig += k + "=" + v + "\n";
+  for (const auto& [k, v] : run_metadata(c, d))
+    if (with_sleep || k != "pile_sleep") sig += k + "=" + v + "\n";
   return sig;
 }
 }  // namespace
@@ -269,6 +360,10 @@ void Deposition::save_checkpoint(const std::string& path) const {
   const std::uint8_t nr = network_rest_ ? 1 : 0;
   o.write(reinterpret_cast<const char*>(&nr), sizeof nr);
   engine_->save(o);
+  // Trailer (absent in checkpoints written before the sleeping pile: counters 0).
+  o.write(kSleepTag, sizeof kSleepTag);
+  o.write(reinterpret_cast<const char*>(&sleeps_), sizeof sleeps_);
+  o.write(reinterpret_cast<const char*>(&slept_steps_), sizeof slept_steps_);
   f.commit();
 }
 
@@ -280,7 +375,9 @@ void Deposition::resume(const std::string& path) {
   if (!in || len > (1u << 24)) throw InputError(path + ": not a dem-pack checkpoint");
   std::string sig(len, '\0');
   in.read(sig.data(), static_cast<std::streamsize>(len));
-  if (sig != config_signature(config_, derived_))
+  // A checkpoint from before the sleeping pile existed continues under this run's choice.
+  if (sig != config_signature(config_, derived_) &&
+      (sig.find("pile_sleep=") != std::string::npos || sig != config_signature(config_, derived_, false)))
     throw InputError(path + ": checkpoint was written with different inputs (compare its "
                      "metadata with this run's options)");
   in.read(reinterpret_cast<char*>(&inserted_), sizeof inserted_);
@@ -303,6 +400,14 @@ void Deposition::resume(const std::string& path) {
   if (status_ == StopReason::StepLimit || status_ == StopReason::TimeLimit)
     status_ = StopReason::Running;
   engine_->load(in, path);
+  char tag[sizeof kSleepTag] = {};
+  sleeps_ = slept_steps_ = 0;
+  if (in.read(tag, sizeof tag)) {
+    if (std::memcmp(tag, kSleepTag, sizeof tag) != 0) throw InputError(path + ": checkpoint corrupt (trailer)");
+    in.read(reinterpret_cast<char*>(&sleeps_), sizeof sleeps_);
+    in.read(reinterpret_cast<char*>(&slept_steps_), sizeof slept_steps_);
+    if (!in) throw InputError(path + ": checkpoint truncated (trailer)");
+  }
 }
 
 }  // namespace pack::dem

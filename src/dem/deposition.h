@@ -24,6 +24,11 @@
 // max_time -> "time limit", and "stalled" when a sphere has waited stall_time to be
 // injected, or when, once all are in, the distance to rest (the largest of the three
 // ratios above) has made no new low (1 % below the lowest so far) for stall_time.
+//
+// Sleeping pile (once all N are in, pile_sleep on): when the spheres held by the floor are
+// at rest by the limits above with no contact at a limit, and every other sphere is far
+// above them, they are frozen as they are (Engine::freeze) until one of those comes within
+// reach; src/dem/README.md, "The sleeping pile".
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -91,11 +96,20 @@ class Deposition {
   /// The largest of max|v|, max|omega| r (over rest_speed U0) and the mean kinetic energy
   /// (over rest_energy (1/2) m U0^2): below 1 means at rest.
   double distance_to_rest() const;
+  /// The stop rule's limit on the mean kinetic energy per sphere, rest_energy (1/2) m U0^2 (J).
+  double rest_energy_limit() const;
   void check_stall(double distance);
   /// The network rule: true once the contact network (which pairs touch) has stayed the
   /// same, with every sphere held by the floor through contacts and no contact at a
   /// sliding, rolling or twisting limit, for rest_window (src/dem/README.md, "The deposition protocol").
   bool network_at_rest();
+  /// The sleeping pile (src/dem/README.md, "The sleeping pile"), at every check once all
+  /// spheres are in: puts the spheres held by the floor to sleep when they are at rest by
+  /// the stop rule and every other sphere is far above them; wakes them before one can
+  /// reach them.
+  void update_sleep();
+  /// The distance within which a sphere that has not landed wakes the pile (m).
+  double sleep_reach() const;
 
   DemConfig config_;
   Derived derived_;
@@ -110,6 +124,8 @@ class Deposition {
   std::uint64_t network_hash_ = 0;  // hash of the sorted contact pairs at the last check
   double network_since_ = -1;       // since when that network has held, still (s); -1: not
   bool network_rest_ = false;       // the run came to rest by the network rule
+  std::int64_t sleeps_ = 0;         // times the pile fell asleep
+  std::int64_t slept_steps_ = 0;    // steps during which it slept
 };
 
 }  // namespace pack::dem

@@ -766,6 +766,15 @@ std::size_t Engine::update_frozen(double depth, double displacement) {
   return n_frozen_;
 }
 
+std::size_t Engine::freeze(const std::vector<std::uint8_t>& mask) {
+  for (std::size_t i = 0; i < x_.size() && i < mask.size(); ++i)
+    if (mask[i] && !frozen_[i] && inv_m_[i] > 0) {
+      frozen_[i] = 1;
+      ++n_frozen_;
+    }
+  return n_frozen_;
+}
+
 void Engine::wake_all() {
   if (n_frozen_ == 0) return;
   std::fill(frozen_.begin(), frozen_.end(), 0);
@@ -804,8 +813,8 @@ EnergyReport Engine::energy() const {
   EnergyReport e;
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (inv_m_[i] == 0) continue;
-    e.kinetic_translation += 0.5 * m_[i] * v_[i].squaredNorm();
-    e.kinetic_rotation += 0.5 * (0.4 * m_[i] * r_[i] * r_[i]) * w_[i].squaredNorm();
+    e.kinetic_translation += translational_energy(i);
+    e.kinetic_rotation += rotational_energy(i);
     e.max_speed = std::max(e.max_speed, v_[i].norm());
     e.max_surface_speed = std::max(e.max_surface_speed, w_[i].norm() * r_[i]);
   }

@@ -134,6 +134,10 @@ class Engine {
   std::size_t update_frozen(double depth, double displacement);
   std::size_t frozen_count() const { return n_frozen_; }
   bool frozen(std::size_t i) const { return frozen_[i] != 0; }
+  /// Freezes every mobile sphere i with mask[i] != 0 as it is: unlike update_frozen its
+  /// velocities are kept, so that wake_all() resumes it exactly where it stopped (the
+  /// sleeping pile of Deposition). Returns the number of frozen spheres.
+  std::size_t freeze(const std::vector<std::uint8_t>& mask);
   /// Wakes every frozen sphere.
   void wake_all();
 
@@ -141,6 +145,11 @@ class Engine {
   /// (m); 0 when none touches anything.
   double pile_top() const;
   EnergyReport energy() const;
+  /// Kinetic energies of sphere i (J): (1/2) m v^2 and (1/2) (2/5 m r^2) omega^2.
+  double translational_energy(std::size_t i) const { return 0.5 * m_[i] * v_[i].squaredNorm(); }
+  double rotational_energy(std::size_t i) const {
+    return 0.5 * (0.4 * m_[i] * r_[i] * r_[i]) * w_[i].squaredNorm();
+  }
   /// The current contact list (forces and torques on i), recomputed from the stored
   /// history without changing it (src/README.md, "Contact models are sets of parts":
   /// diagnostics never update history).

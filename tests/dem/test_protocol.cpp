@@ -7,7 +7,9 @@
 #include <cmath>
 #include <algorithm>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <unistd.h>
@@ -299,6 +301,140 @@ TEST(Deposition, FreezingIsDeterministicAndResumesBitIdentically) {
     ASSERT_EQ(pos[0].size(), pos[t].size());
     for (std::size_t i = 0; i < pos[0].size(); ++i) EXPECT_EQ(pos[0][i], pos[t][i]) << t << " " << i;
   }
+  std::filesystem::remove_all(dir);
+}
+
+// The sleeping pile: once all spheres are in, a pile at rest by the stop rule is not
+// integrated while a rebounding sphere flies above it. While it sleeps its spheres keep
+// their state bit for bit, the flying spheres move bit for bit as in the run without sleep,
+// and no sphere touches a sleeping one; the run comes to rest on the same contacts, its
+// spheres within a ringing amplitude of the run without sleep. A checkpoint written while
+// the pile sleeps resumes bit-identically, and one written before the rule existed (no
+// 'pile_sleep' input, no trailer) resumes too.
+TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
+  const std::string dir = tmpdir("sleep");
+  DemConfig c = small(10);  // sphere 10 rebounds off the pile and flies up to the lid
+  c.restitution = 0.5;
+  c.height_radii = 6;
+  c.interval = 5e-6;
+  c.check_every = 500;
+  c.max_steps = 3000000;
+  DemConfig off = c;
+  off.pile_sleep = false;
+  Deposition on(c), ref(off);
+  std::vector<Vec3> x0, v0, w0;
+  int sleeps = 0;
+  bool was = false;
+  std::int64_t changed = 0, apart = 0, mixed = 0, checked = 0;
+  std::int64_t ck_step = -1;
+  double min_clearance = INFINITY;
+  while (on.status() == StopReason::Running) {
+    on.advance(500);
+    ref.advance(500);
+    const Engine& e = on.engine();
+    const bool now = e.frozen_count() > 0;
+    if (now && !was) {
+      ++sleeps;
+      x0 = e.positions();
+      v0 = e.velocities();
+      w0 = e.angular_velocities();
+    }
+    if (was && !now) {  // woken: every moving sphere is still wholly above the slept pile
+      double top = 0, low = INFINITY;
+      std::vector<std::uint8_t> slept(e.size(), 0);
+      for (std::size_t i = 0; i < e.size(); ++i) slept[i] = x0[i] == e.positions()[i];
+      for (std::size_t i = 0; i < e.size(); ++i)
+        (slept[i] ? top : low) = slept[i] ? std::max(top, e.positions()[i][2] + e.radii()[i])
+                                          : std::min(low, e.positions()[i][2] - e.radii()[i]);
+      min_clearance = std::min(min_clearance, low - top);
+    }
+    if (now) {
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        ++checked;
+        if (e.frozen(i))
+          changed += e.positions()[i] != x0[i] || e.velocities()[i] != v0[i] ||
+                     e.angular_velocities()[i] != w0[i];
+        else if (sleeps == 1)
+          apart += e.positions()[i] != ref.engine().positions()[i];
+      }
+      for (const auto& k : e.contacts()) mixed += k.j >= 0 && e.frozen(k.i) != e.frozen(k.j);
+      if (sleeps == 1 && ck_step < 0) {
+        on.save_checkpoint(dir + "/asleep.ck");
+        ck_step = e.steps();
+      }
+    }
+    was = now;
+  }
+  while (ref.status() == StopReason::Running) ref.advance(500);
+  ASSERT_EQ(on.status(), StopReason::AtRest);
+  ASSERT_EQ(ref.status(), StopReason::AtRest);
+  const auto a = on.snapshot(), b = ref.snapshot();
+  EXPECT_GT(sleeps, 0);  // the test exercises a sleeping pile
+  EXPECT_GT(std::stod(a.metadata.at("pile_sleep_steps")), 0);
+  EXPECT_EQ(a.metadata.at("pile_sleeps"), std::to_string(sleeps));
+  EXPECT_EQ(a.metadata.at("pile_sleep"), "on");
+  EXPECT_EQ(b.metadata.at("pile_sleeps"), "0");
+  EXPECT_EQ(on.engine().frozen_count(), 0u);  // a finished run leaves nothing asleep
+  EXPECT_GT(checked, 0);
+  EXPECT_EQ(changed, 0);
+  EXPECT_EQ(apart, 0);
+  EXPECT_EQ(mixed, 0);
+  EXPECT_GT(min_clearance, 0);
+  auto pairs = [](const pack::Snapshot& s) {
+    std::vector<std::pair<std::int64_t, std::int64_t>> p;
+    for (const auto& k : s.contacts) p.emplace_back(k.i, k.j);
+    std::sort(p.begin(), p.end());
+    return p;
+  };
+  EXPECT_EQ(pairs(a), pairs(b));
+  double moved = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i)
+    moved = std::max(moved, (a.position[i] - b.position[i]).norm() / a.radius[i]);
+  EXPECT_LT(moved, 0.05);
+  std::printf("sleeping pile: %d sleeps, %s of %lld steps asleep; largest displacement against "
+              "the run without sleep %.3g r_p\n", sleeps, a.metadata.at("pile_sleep_steps").c_str(),
+              static_cast<long long>(on.engine().steps()), moved);
+
+  // Resumed while asleep: the same run, bit for bit.
+  ASSERT_GT(ck_step, 0);
+  Deposition resumed(c);
+  resumed.resume(dir + "/asleep.ck");
+  EXPECT_GT(resumed.engine().frozen_count(), 0u);
+  while (resumed.status() == StopReason::Running) resumed.advance(500);
+  EXPECT_EQ(resumed.engine().steps(), on.engine().steps());
+  EXPECT_EQ(resumed.engine().positions(), on.engine().positions());
+  EXPECT_EQ(resumed.snapshot().metadata.at("pile_sleep_steps"), a.metadata.at("pile_sleep_steps"));
+
+  // A checkpoint as written before the rule: no 'pile_sleep' line in its inputs, no trailer.
+  {
+    Deposition early(off);
+    early.advance(20000);
+    early.save_checkpoint(dir + "/new.ck");
+    std::ifstream in(dir + "/new.ck", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::uint64_t len = 0;
+    std::memcpy(&len, bytes.data(), sizeof len);
+    std::string sig = bytes.substr(sizeof len, len);
+    const std::string line = "pile_sleep=off\n";
+    const auto at = sig.find(line);
+    ASSERT_NE(at, std::string::npos);
+    sig.erase(at, line.size());
+    std::string rest = bytes.substr(sizeof len + len);
+    rest.resize(rest.size() - 24);  // the trailer: tag and two counters
+    const std::uint64_t len2 = sig.size();
+    std::ofstream out(dir + "/old.ck", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(&len2), sizeof len2);
+    out << sig << rest;
+  }
+  Deposition old_on(c), old_off(off);
+  old_on.resume(dir + "/old.ck");
+  old_off.resume(dir + "/old.ck");
+  EXPECT_EQ(old_on.engine().steps(), 20000);
+  while (old_off.status() == StopReason::Running) old_off.advance(500);
+  EXPECT_EQ(old_off.engine().positions(), ref.engine().positions());  // resumed without sleep
+  while (old_on.status() == StopReason::Running) old_on.advance(500);
+  EXPECT_EQ(old_on.status(), StopReason::AtRest);
+  EXPECT_EQ(old_on.engine().positions(), on.engine().positions());  // resumed with sleep
   std::filesystem::remove_all(dir);
 }
 

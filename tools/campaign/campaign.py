@@ -234,7 +234,8 @@ PROVENANCE = [
     ("E", "E"), ("E_sim", "E_sim"), ("nu", "nu"), ("w_sim", "w_sim"), ("e", "e"),
     ("theta_crit", "theta_crit"), ("xi_crit", "xi_crit"), ("a0_over_rp", "a0_over_rp"),
     ("H", "H"), ("L", "L"), ("dt", "dt"), ("steps", "steps"), ("simulated_time", "simulated_time"),
-    ("inserted", "inserted"), ("dem_pack_version", "version"),
+    ("inserted", "inserted"), ("pile_sleep", "pile_sleep"), ("pile_sleep_steps", "pile_sleep_steps"),
+    ("dem_pack_version", "version"),
 ]
 RECORD = ["exit_code", "cpu_seconds", "attempts", "resumed", "git_commit", "git_dirty"]
 

@@ -195,6 +195,10 @@ Packing measure(const pack::Snapshot& snap) {
   o.region.bulk_radii = 4;
   o.what.forces = false;
   const auto r = pack::analysis::analyze(snap, o);
+  // A pile too thin for a bulk (e.g. N = 300 in L = 20 r_p) has no phi worth a table row:
+  // say so instead of printing the centre count of a sliver.
+  for (const auto& w : r.region.warnings) std::fprintf(stderr, "bench_dem: warning: %s\n", w.c_str());
+  if (!r.region.warnings.empty()) return {NAN, NAN, NAN};
   return {r.phi_region, r.cell_stats.phi_cells, r.structure.z.Z};
 }
 
@@ -252,8 +256,9 @@ void packing_study(std::int64_t n, int seeds, double ad, double mu, const std::v
       phi_cells.push_back(p.phi_cells);
       z.push_back(p.z);
       steps += static_cast<double>(run.engine().steps());
-      std::fprintf(stderr, "  %s seed %d: phi %.4f Z %.3f, %.1f CPU s, %lld steps, %s\n", st.name.c_str(),
-                   first_seed + s, p.phi, p.z, used, static_cast<long long>(run.engine().steps()),
+      std::fprintf(stderr, "  %s seed %d: phi %.4f Z %.3f, %.1f CPU s, %lld steps (%s asleep), %s\n",
+                   st.name.c_str(), first_seed + s, p.phi, p.z, used,
+                   static_cast<long long>(run.engine().steps()), snap.metadata.at("pile_sleep_steps").c_str(),
                    stop_reason_name(run.status()));
     }
     auto stats = [](const std::vector<double>& v, double& m, double& sd) {
@@ -395,6 +400,7 @@ int main(int argc, char** argv) {
                                                    "Rayleigh time, e.g. 0.15,0.2 (default 0.1)")
       ("intervals", po::value<std::string>(), "packing study: also the injection interval times these, e.g. 0.25,0.5 "
                                                 "(of the default 2 r_p/U0)")
+      ("no-sleep", "packing study: also without the sleeping pile (dem-pack --pile-sleep off)")
       ("keep", po::value<std::string>(), "packing study: write every finished packing as H5MD into this "
        "directory (<setting>_s<seed>.h5), for voro-analyze");
   po::variables_map vm;
@@ -446,7 +452,8 @@ int main(int argc, char** argv) {
       for (double x : parse_list(vm["intervals"].as<std::string>()))
         settings.push_back({"interval x " + pack::format_exact(x),
                             [x](DemConfig& c) { c.interval = x * 2 * derive(c).r_p / c.u0; }});
-    if (settings.empty() || vm.count("sensitivity")) settings.insert(settings.begin(), {"defaults", [](DemConfig&) {}});
+    if (vm.count("no-sleep")) settings.push_back({"pile sleep off", [](DemConfig& c) { c.pile_sleep = false; }});
+    if (settings.empty() || vm.count("sensitivity") || vm.count("no-sleep")) settings.insert(settings.begin(), {"defaults", [](DemConfig&) {}});
     packing_study(vm["study"].as<std::int64_t>(), vm["seeds"].as<int>(), vm["ad"].as<double>(),
                   vm["mu-f"].as<double>(), settings, vm.count("keep") ? vm["keep"].as<std::string>() : "",
                   vm["first-seed"].as<int>());

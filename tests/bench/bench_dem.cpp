@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "analysis/voro_analysis.h"
+#include "core/errors.h"
 #include "dem/config.h"
 #include "dem/contact_kernels.h"
 #include "dem/deposition.h"
@@ -194,9 +195,15 @@ Packing measure(const pack::Snapshot& snap) {
   pack::analysis::AnalysisOptions o;
   o.region.bulk_radii = 4;
   o.what.forces = false;
-  const auto r = pack::analysis::analyze(snap, o);
   // A pile too thin for a bulk (e.g. N = 300 in L = 20 r_p) has no phi worth a table row:
-  // say so instead of printing the centre count of a sliver.
+  // say so (nan in the table) instead of printing the centre count of a sliver.
+  pack::analysis::FrameResult r;
+  try {
+    r = pack::analysis::analyze(snap, o);
+  } catch (const pack::InputError& e) {
+    std::fprintf(stderr, "bench_dem: %s\n", e.what());
+    return {NAN, NAN, NAN};
+  }
   for (const auto& w : r.region.warnings) std::fprintf(stderr, "bench_dem: warning: %s\n", w.c_str());
   if (!r.region.warnings.empty()) return {NAN, NAN, NAN};
   return {r.phi_region, r.cell_stats.phi_cells, r.structure.z.Z};

@@ -404,6 +404,21 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
   EXPECT_EQ(resumed.engine().steps(), on.engine().steps());
   EXPECT_EQ(resumed.engine().positions(), on.engine().positions());
   EXPECT_EQ(resumed.snapshot().metadata.at("pile_sleep_steps"), a.metadata.at("pile_sleep_steps"));
+  // Two threads while asleep (a short stretch: two spinning threads are slow on a busy
+  // machine): the same steps as one.
+  {
+    DemConfig two = c;
+    two.threads = 2;
+    Deposition one_t(c), two_t(two);
+    two_t.engine().set_parallel_threshold(0);
+    one_t.resume(dir + "/asleep.ck");
+    two_t.resume(dir + "/asleep.ck");
+    one_t.advance(6000);
+    two_t.advance(6000);
+    EXPECT_GT(two_t.engine().frozen_count(), 0u);
+    EXPECT_EQ(two_t.engine().positions(), one_t.engine().positions());
+    EXPECT_EQ(two_t.engine().velocities(), one_t.engine().velocities());
+  }
 
   // A checkpoint as written before the rule: no 'pile_sleep' line in its inputs, no trailer.
   {

@@ -44,12 +44,14 @@ Quantities parse_quantities(const std::string& list) {
       q.forces = q.forces_explicit = true;
     } else if (item == "omega_s") {
       q.volumes = q.omega_s = true;
+    } else if (item == "order") {
+      q.order = true;
     } else if (item == "all") {
-      q.volumes = q.neighbours = q.contacts = q.forces = q.forces_explicit = q.omega_s = true;
+      q.volumes = q.neighbours = q.contacts = q.forces = q.forces_explicit = q.omega_s = q.order = true;
     } else {
       throw UsageError("--compute: unknown quantity '" + item +
                        "' (expected a comma-separated list of: volumes, neighbours, contacts, "
-                       "forces, omega_s, all)");
+                       "forces, omega_s, order, all)");
     }
   }
   if (!any) throw InputError("--compute: empty list (expected e.g. volumes,neighbours)");
@@ -262,6 +264,12 @@ FrameResult analyze(const Snapshot& s, const AnalysisOptions& opt) {
     r.has_structure = true;
     r.warnings.insert(r.warnings.end(), r.structure.warnings.begin(), r.structure.warnings.end());
   }
+  if (opt.what.order) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r.order = contacts::bond_order(s, r.region.inside, opt.order);
+    r.order_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.has_order = true;
+  }
   return r;
 }
 
@@ -389,6 +397,12 @@ std::vector<SummaryField> summary_fields(const Snapshot& s, const FrameResult& r
     number("omega_s_particles", num(d.n_used));
     number("omega_s_seconds", num(r.structure.omega_s_seconds), "s");
   }
+  if (r.has_order) {
+    number("q6_mean", num(r.order.q6_mean));
+    number("crystalline_fraction", num(r.order.crystalline_fraction));
+    number("order_particles", num(static_cast<std::size_t>(r.order.n_used)));
+    number("order_seconds", num(r.order_seconds), "s");
+  }
   number("n_warnings", num(r.warnings.size()));
   return f;
 }
@@ -420,6 +434,12 @@ std::string summary_text(const Snapshot& s, const FrameResult& r) {
       << r.cells.n_tiles << (r.cells.n_tiles == 1 ? " tile" : " tiles") << ")\n";
   }
   if (r.has_structure) o << structure::structure_summary_text(r.structure);
+  if (r.has_order)
+    o << "order      q6 mean " << short_num(r.order.q6_mean) << ", crystalline "
+      << short_num(r.order.crystalline_fraction) << " of " << r.order.n_used
+      << " particles (neighbours within " << short_num(r.order.options.cutoff)
+      << " (R_i + R_j); crystalline: >= " << r.order.options.solid_bonds
+      << " bonds with q6(i).q6(j)* > " << short_num(r.order.options.solid_bond) << ")\n";
   for (const auto& w : r.warnings) o << "warning    " << w << "\n";
   return o.str();
 }
@@ -449,6 +469,12 @@ std::vector<io::ExtraColumn> per_particle_columns(const Snapshot& s, const Frame
   if (r.has_structure) {
     auto more = structure::structure_columns(s, r.structure);
     for (auto& c : more) cols.push_back(std::move(c));
+  }
+  if (r.has_order) {
+    io::ExtraColumn q6{"q6", r.order.q6}, xt{"crystalline", std::vector<double>(n)};
+    for (std::size_t k = 0; k < n; ++k) xt.values[k] = r.order.crystalline[k];
+    cols.push_back(std::move(q6));
+    cols.push_back(std::move(xt));
   }
   return cols;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "contacts/bond_order.h"
 #include "core/json.h"
 #include "core/region.h"
 #include "core/snapshot.h"
@@ -26,9 +27,10 @@ struct Quantities {
   /// by default the counts are simply skipped for such snapshots.
   bool forces_explicit = false;
   bool omega_s = false;    // P_>(omega_s) (needs the tessellation)
+  bool order = false;      // bond-orientational order q6, crystalline spheres (no tessellation)
 };
 
-/// Parses "volumes,neighbours,contacts,forces,omega_s" (comma separated; "z" is an alias
+/// Parses "volumes,neighbours,contacts,forces,omega_s,order" (comma separated; "z" is an alias
 /// of contacts, "all" selects everything). Throws InputError naming --compute.
 Quantities parse_quantities(const std::string& list);
 
@@ -58,6 +60,8 @@ struct AnalysisOptions {
   /// Keep the per-face table for write_neighbours() (spooled to a temporary file in
   /// $TMPDIR, 48 bytes per face, and read back in particle order).
   bool neighbours_table = false;
+  /// Neighbours and thresholds of the bond order (Quantities::order).
+  contacts::BondOrderOptions order;
   /// Contacts, force balance and omega_s settings; its on/off switches are set from `what`.
   structure::StructureOptions structure;
 };
@@ -86,6 +90,9 @@ struct FrameResult {
   double tessellation_z_hi = 0;  // upper z bound of the box that was tessellated
   bool has_structure = false;
   structure::StructureResult structure;
+  bool has_order = false;
+  contacts::BondOrder order;     // with Quantities::order
+  double order_seconds = 0;
   std::vector<std::string> warnings;
 };
 

@@ -57,6 +57,23 @@ TEST(VoroAnalyzeCli, SimpleCubicKnownAnswerAsJson) {
   fs::remove_all(dir);
 }
 
+// --compute order alone: q6 of the SC first shell, 1/sqrt 8, and no crystalline sphere
+// (six neighbours are fewer than the eight solid bonds asked); no tessellation is made.
+TEST(VoroAnalyzeCli, BondOrderOfTheSimpleCubicLattice) {
+  const std::string dir = fresh_temp_dir("order");
+  write_text(dir + "/sc.dump", sc_dump(4));
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --compute order --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(json_number(r.out, "q6_mean"), 1 / std::sqrt(8.0), 1e-12);
+  EXPECT_EQ(json_number(r.out, "crystalline_fraction"), 0);
+  EXPECT_EQ(json_number(r.out, "order_particles"), 64);
+  EXPECT_TRUE(std::isnan(json_number(r.out, "phi_cells")));  // volumes not asked
+  auto t = run_command(tool_path("voro-analyze") + " " + dir + "/sc.dump --compute order");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("order      q6 mean 0.353553"), std::string::npos) << t.out;
+  fs::remove_all(dir);
+}
+
 TEST(VoroAnalyzeCli, WritesPerParticleCsvAndSummary) {
   const std::string dir = fresh_temp_dir("csv");
   write_text(dir + "/sc.dump", sc_dump(4));

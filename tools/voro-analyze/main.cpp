@@ -100,7 +100,9 @@ po::options_description make_options(Cli& c) {
         "cells: W, faces, phi_cells, omega), neighbours (per-face table; implies volumes), "
         "contacts (contact network, Z, P(Z); needs no tessellation), forces (force-balance "
         "counts from the snapshot's contact forces; with the default list only for snapshots "
-        "that carry a contact list), omega_s (P_>(omega_s); implies volumes), all")
+        "that carry a contact list), omega_s (P_>(omega_s); implies volumes), order "
+        "(bond-orientational order q6 and crystalline spheres: neighbours within 1.2 (R_i + "
+        "R_j), crystalline with >= 8 solid bonds q6(i).q6(j)* > 0.7; no tessellation), all")
     ("contact-criterion", po::value(&c.contact_criterion)->default_value("auto"),
         "which contacts count: auto (the snapshot's own contact list when it has one, else "
         "geometric), snapshot (insist on the list), geometric (r_ij <= R_i + R_j + tol)")

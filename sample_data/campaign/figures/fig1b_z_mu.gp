@@ -11,8 +11,9 @@ set format x '10^{%L}'
 set xlabel '{/Symbol m}_f'
 set ylabel 'Z'
 plot 'data.dat' index 0 using 1:4:5 with yerrorbars pt 7 lc 1 title 'Ad = 0.05', \
-     'data.dat' index 1 using 1:4:5 with yerrorbars pt 7 lc 2 title 'Ad = 8', \
-     'data.dat' index 2 using 1:4:5 with yerrorbars pt 7 lc 3 title 'Ad = 48'
+     'data.dat' index 1 using 1:4:5 with yerrorbars pt 7 lc 2 title 'Ad = 0.96', \
+     'data.dat' index 2 using 1:4:5 with yerrorbars pt 7 lc 3 title 'Ad = 8', \
+     'data.dat' index 3 using 1:4:5 with yerrorbars pt 7 lc 4 title 'Ad = 48'
 set terminal svg size 900,600 enhanced
 set output out.'.svg'
 replot

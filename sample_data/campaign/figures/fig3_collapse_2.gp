@@ -1,4 +1,4 @@
-# collapse of P_>(omega_s) at Ad=48 (paper's collapse)
+# collapse of P_>(omega_s) at Ad=8 (paper's collapse)
 # Written by fit-eos --plot; data files are beside this script.
 # Render: gnuplot fig3_collapse_2.gp  (makes fig3_collapse_2.png and fig3_collapse_2.svg)
 if (!exists("out")) out = "fig3_collapse_2"
@@ -10,10 +10,10 @@ set logscale y
 set xlabel '{/Symbol w}_s Z^{/Symbol g}'
 set ylabel 'P_>({/Symbol w}_s)'
 set yrange [1e-3:1.2]
-plot 'collapse_2_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit, Ad=48', \
-     'collapse_2.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 6.365', \
-     'collapse_2.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 3.015', \
-     'collapse_2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 2.663'
+plot 'collapse_2_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit, Ad=8', \
+     'collapse_2.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 6.24', \
+     'collapse_2.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 4.172', \
+     'collapse_2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 3.255'
 set terminal svg size 900,600 enhanced
 set output out.'.svg'
 replot

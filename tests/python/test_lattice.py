@@ -134,3 +134,15 @@ def test_force_balance_counts_on_a_lattice():
     assert b.Z_measured == 6
     assert b.isostaticity == pytest.approx((b.N_n + b.N_t + b.N_T) / (6 * n))
     assert b.Z_predicted == pytest.approx(ap.theory.counting_formula_z(b.f1, b.f2, b.g))
+
+
+@pytest.mark.parametrize("kind, q6", [("sc", 1 / np.sqrt(8)), ("fcc", 0.57452)])
+def test_bond_order_of_lattices(kind, q6):
+    """compute='order': Steinhardt q6 of the first shell; FCC is crystalline everywhere, SC
+    (six neighbours, fewer than the eight solid bonds asked) nowhere."""
+    r = ap.analyze(lattice(kind, 3), compute="order")
+    assert r.summary["q6_mean"] == pytest.approx(q6, abs=5e-5)
+    cols = r.per_particle()
+    np.testing.assert_allclose(cols["q6"], q6, atol=5e-5)
+    assert r.summary["crystalline_fraction"] == (1.0 if kind == "fcc" else 0.0)
+    assert set(cols["crystalline"].tolist()) == {1.0 if kind == "fcc" else 0.0}

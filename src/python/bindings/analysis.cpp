@@ -183,7 +183,7 @@ void init_analysis(py::module_& m) {
       py::arg("omega_s_samples") = 1000, py::arg("omega_s_directions") = "fibonacci", py::arg("seed") = 1, py::arg("include_clipped") = false,
       py::arg("per_particle_moments") = false, py::arg("threads") = 1, py::arg("file") = "",
       "Runs voro-analyze's analysis of one snapshot; every keyword is the tool's option of the same name "
-      "(dashes as underscores; README 'voro-analyze'): compute 'volumes,neighbours,contacts,forces,omega_s' "
+      "(dashes as underscores; README 'voro-analyze'): compute 'volumes,neighbours,contacts,forces,omega_s,order' "
       "or 'all' (None: the tool's default, volumes,contacts,forces with the force balance only for snapshots "
       "that have a contact list); region 'ZMIN:ZMAX' or (z_min, z_max); bulk K mean radii; top_wall K or "
       "'box'. "

@@ -92,6 +92,8 @@ def phase_grid(wf):
               for r in res), "results.csv: CPU seconds, dem-pack version and commit filled in")
     check(all((r["at_rest"] == "1") == (r["stop_reason"] == "at rest") for r in res),
           "results.csv: at_rest agrees with the snapshot's stop reason")
+    check(all(0 <= float(r["crystalline_fraction"]) <= 1 and 0 < float(r["q6_mean"]) < 1 for r in res),
+          "results.csv: the bond order of every packing (q6_mean, crystalline_fraction)")
     rest = rows(os.path.join(wf.results, "results_at_rest.csv"))
     check(len(rest) == sum(r["at_rest"] == "1" for r in res), "results_at_rest.csv: the packings at rest only")
     for run in RUNS:

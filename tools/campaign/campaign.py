@@ -238,6 +238,9 @@ PROVENANCE = [
     ("dem_pack_version", "version"),
 ]
 RECORD = ["exit_code", "cpu_seconds", "attempts", "resumed", "git_commit", "git_dirty"]
+# Bond order of the bulk from the voro-analyze summary (--compute order): crystallised
+# packings are told from amorphous ones of the same phi (src/contacts/README.md).
+ORDER = ["q6_mean", "crystalline_fraction"]
 
 
 def cmd_row(a):
@@ -259,9 +262,16 @@ def cmd_row(a):
     row = {"id": a.id, "seed": a.seed, "at_rest": int(at_rest), "stop_reason": stop}
     row.update({c: voro[c] for c in cols if c != "file"})
     row.update({c: meta.get(k, "") for c, k in PROVENANCE})
+    order = {}
+    if a.summary:
+        with open(a.summary) as f:
+            order = json.load(f)
+        if isinstance(order, list):  # one frame per entry; a packing has one
+            order = order[0] if order else {}
+    row.update({c: ("" if order.get(c) is None else order[c]) for c in ORDER})
     row.update({k: (int(rec[k]) if isinstance(rec[k], bool) else rec[k]) for k in RECORD})
     columns = ["id", "seed", "at_rest", "stop_reason"] + [c for c in cols if c != "file"] + \
-              [c for c, _ in PROVENANCE] + RECORD
+              ORDER + [c for c, _ in PROVENANCE] + RECORD
     write_csv(a.out, columns, [row])
     os.unlink(a.voro_row)
     return 0
@@ -429,6 +439,8 @@ def main():
     s = sub.add_parser("row", help="assemble one pooled-results row")
     for o in ("voro-row", "snapshot", "record", "id", "ad", "mu-f", "seed", "out"):
         s.add_argument("--" + o, required=True)
+    s.add_argument("--summary", help="the packing's voro-analyze --json summary: its bond order "
+                   "(q6_mean, crystalline_fraction) joins the row")
     s = sub.add_parser("merge", help="write the pooled tables")
     s.add_argument("--results", required=True)
     s.add_argument("--at-rest", required=True)

@@ -42,16 +42,18 @@ BondOrder bond_order(const Snapshot& s, const std::vector<char>& region, const B
   pairs.reserve(all.size());
   for (const auto& p : all)
     if (p.distance > 0 && p.distance < opt.cutoff * (s.radius[p.i] + s.radius[p.j])) pairs.push_back(p);
-  // q_6m per particle, summed over both ends of every pair (the branch reversed for j).
+  // q_6m per particle, summed over both ends of every pair.
   std::vector<std::complex<double>> q(13 * n, 0.0);
   std::complex<double> y[13];
   for (const auto& p : pairs) {
     const Vec3 u = p.branch / p.distance;
     spherical_harmonics_6(u, y);
-    for (int m = 0; m < 13; ++m) q[13 * p.i + m] += y[m];
+    // Y_6m(-u) = (-1)^6 Y_6m(u): the reversed bond adds the same harmonics to j.
+    for (int m = 0; m < 13; ++m) {
+      q[13 * p.i + m] += y[m];
+      q[13 * p.j + m] += y[m];
+    }
     ++b.neighbours[p.i];
-    spherical_harmonics_6(-u, y);
-    for (int m = 0; m < 13; ++m) q[13 * p.j + m] += y[m];
     ++b.neighbours[p.j];
   }
   std::vector<double> norm(n, 0.0);

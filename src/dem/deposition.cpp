@@ -133,9 +133,9 @@ std::vector<std::uint8_t> held_by_floor(const std::vector<Contact>& cs, std::siz
 constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling | kContactTwisting;
 }  // namespace
 
-bool Deposition::network_at_rest() {
+bool Deposition::network_at_rest(CheckContacts& contacts) {
   if (derived_.rest_window <= 0) return false;
-  const std::vector<Contact> cs = engine_->contacts();
+  const std::vector<Contact>& cs = contacts.get();
   const std::size_t n = engine_->size();
   std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
   pairs.reserve(cs.size());
@@ -193,7 +193,7 @@ double Deposition::sleep_reach() const {
   return 2 * (2 * v_max * t + derived_.gravity_sim * t * t);
 }
 
-void Deposition::update_sleep() {
+void Deposition::update_sleep(CheckContacts& contacts) {
   if (!config_.pile_sleep || config_.freeze_depth > 0 || inserted_ < config_.n) return;
   Engine& e = *engine_;
   const std::size_t n = e.size();
@@ -214,7 +214,7 @@ void Deposition::update_sleep() {
     if (clearance(pile) <= sleep_reach()) e.wake_all();
     return;
   }
-  const std::vector<Contact> cs = e.contacts();
+  const std::vector<Contact>& cs = contacts.get();
   for (const Contact& c : cs)
     if (c.flags & kAtLimit) return;  // something slides, rolls or twists: not at rest
   const std::vector<std::uint8_t> pile = held_by_floor(cs, n);
@@ -271,11 +271,13 @@ StopReason Deposition::advance(std::int64_t steps) {
       engine_->check_finite();
       if (config_.freeze_depth > 0)
         engine_->update_frozen(config_.freeze_depth * derived_.r_p, config_.freeze_displacement * derived_.r_p);
-      update_sleep();
+      // Listed once per check for both rules (freezing and waking change no contact).
+      CheckContacts contacts{*engine_, std::nullopt};
+      update_sleep(contacts);
       const double dist = distance_to_rest();
       if (inserted_ >= config_.n && dist < 1) {
         status_ = StopReason::AtRest;
-      } else if (inserted_ >= config_.n && network_at_rest()) {
+      } else if (inserted_ >= config_.n && network_at_rest(contacts)) {
         status_ = StopReason::AtRest;
         network_rest_ = true;
       } else {

@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,12 +103,21 @@ class Deposition {
   /// The network rule: true once the contact network (which pairs touch) has stayed the
   /// same, with every sphere held by the floor through contacts and no contact at a
   /// sliding, rolling or twisting limit, for rest_window (src/dem/README.md, "The deposition protocol").
-  bool network_at_rest();
+  /// The engine's contact list, made at most once per stop-rule check (on first use).
+  struct CheckContacts {
+    const Engine& engine;
+    std::optional<std::vector<Contact>> list;
+    const std::vector<Contact>& get() {
+      if (!list) list = engine.contacts();
+      return *list;
+    }
+  };
+  bool network_at_rest(CheckContacts& contacts);
   /// The sleeping pile (src/dem/README.md, "The sleeping pile"), at every check once all
   /// spheres are in: puts the spheres held by the floor to sleep when they are at rest by
   /// the stop rule and every other sphere is far above them; wakes them before one can
   /// reach them.
-  void update_sleep();
+  void update_sleep(CheckContacts& contacts);
   /// The distance within which a sphere that has not landed wakes the pile (m).
   double sleep_reach() const;
 

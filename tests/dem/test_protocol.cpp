@@ -31,6 +31,13 @@ std::string tmpdir(const std::string& name) {
   std::filesystem::create_directories(p);
   return p.string();
 }
+// The touching pairs (i, j) of a snapshot's contact list, sorted.
+std::vector<std::pair<std::int64_t, std::int64_t>> touching_pairs(const pack::Snapshot& s) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> p;
+  for (const auto& k : s.contacts) p.emplace_back(k.i, k.j);
+  std::sort(p.begin(), p.end());
+  return p;
+}
 DemConfig small(int n) {
   DemConfig c;
   c.n = n;
@@ -380,13 +387,7 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
   EXPECT_EQ(apart, 0);
   EXPECT_EQ(mixed, 0);
   EXPECT_GT(min_clearance, 0);
-  auto pairs = [](const pack::Snapshot& s) {
-    std::vector<std::pair<std::int64_t, std::int64_t>> p;
-    for (const auto& k : s.contacts) p.emplace_back(k.i, k.j);
-    std::sort(p.begin(), p.end());
-    return p;
-  };
-  EXPECT_EQ(pairs(a), pairs(b));
+  EXPECT_EQ(touching_pairs(a), touching_pairs(b));
   double moved = 0;
   for (std::size_t i = 0; i < a.position.size(); ++i)
     moved = std::max(moved, (a.position[i] - b.position[i]).norm() / a.radius[i]);
@@ -497,13 +498,7 @@ TEST(Deposition, NetworkRuleStopsOnTheNetworkTheSpeedRuleReachesLater) {
   std::printf("network rule: at rest after %lld steps, speed rule after %lld\n",
               static_cast<long long>(net.engine().steps()), static_cast<long long>(speed.engine().steps()));
   // Up to the network rule's stop both runs are the same run.
-  auto pairs = [](const pack::Snapshot& s) {
-    std::vector<std::pair<std::int64_t, std::int64_t>> p;
-    for (const auto& k : s.contacts) p.emplace_back(k.i, k.j);
-    std::sort(p.begin(), p.end());
-    return p;
-  };
-  EXPECT_EQ(pairs(a), pairs(b));
+  EXPECT_EQ(touching_pairs(a), touching_pairs(b));
   // Spheres held by three or more contacts are where the network rule left them; branches
   // hanging on one or two contacts still swing elastically on their rolling springs (a
   // period of milliseconds, far longer than the window), which the speed rule waits out.

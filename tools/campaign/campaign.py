@@ -266,8 +266,6 @@ def cmd_row(a):
     if a.summary:
         with open(a.summary) as f:
             order = json.load(f)
-        if isinstance(order, list):  # one frame per entry; a packing has one
-            order = order[0] if order else {}
     row.update({c: ("" if order.get(c) is None else order[c]) for c in ORDER})
     row.update({k: (int(rec[k]) if isinstance(rec[k], bool) else rec[k]) for k in RECORD})
     columns = ["id", "seed", "at_rest", "stop_reason"] + [c for c in cols if c != "file"] + \

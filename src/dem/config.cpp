@@ -181,8 +181,9 @@ const std::vector<KeyRow>& rows() {
         "since the previous check is moving",
         [](DemConfig& c, double x, const std::string& w) { c.freeze_displacement = positive(x, w, "freeze-displacement"); });
     word("pile-sleep", "on", "work-skipping after the last injection: while the pile is at "
-         "rest by the stop rule (its spheres below --rest-speed, its mean kinetic energy below "
-         "--rest-energy, no contact at a limit) and only spheres that have not landed move, far "
+         "rest by the stop rule (no contact at a limit, and its spheres below --rest-speed and "
+         "its mean kinetic energy below --rest-energy, or its touching pairs the same for "
+         "--rest-window) and only spheres that have not landed move, far "
          "above it, the pile is not integrated; it wakes, exactly as it slept, before any of "
          "them can reach it (src/dem/README.md, 'The sleeping pile'); not with --freeze-depth | off",
          [](DemConfig& c, const std::string& v) {

@@ -133,8 +133,9 @@ std::vector<std::uint8_t> held_by_floor(const std::vector<Contact>& cs, std::siz
 constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling | kContactTwisting;
 }  // namespace
 
-bool Deposition::network_at_rest(CheckContacts& contacts) {
-  if (derived_.rest_window <= 0) return false;
+void Deposition::track_network(CheckContacts& contacts) {
+  network_quiet_ = network_held_ = false;
+  if (derived_.rest_window <= 0) return;
   const std::vector<Contact>& cs = contacts.get();
   const std::size_t n = engine_->size();
   std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
@@ -144,15 +145,15 @@ bool Deposition::network_at_rest(CheckContacts& contacts) {
     if (c.flags & kAtLimit) quiet = false;
     pairs.emplace_back(c.i, c.j);
   }
-  if (quiet) {
-    const std::vector<std::uint8_t> held = held_by_floor(cs, n);
-    quiet = std::find(held.begin(), held.end(), 0) == held.end();
-  }
-  const double t = engine_->time();
   if (!quiet) {
     network_since_ = -1;
-    return false;
+    return;
   }
+  network_quiet_ = true;
+  const std::vector<std::uint8_t> held = held_by_floor(cs, n);
+  network_held_ = std::find(held.begin(), held.end(), 0) == held.end();
+  // Whether every sphere is held does not enter the clock: a sphere becomes held (or stops
+  // being held) only by a contact that forms (or breaks), which changes the hash anyway.
   std::sort(pairs.begin(), pairs.end());
   std::uint64_t h = pairs.size();
   for (const auto& [i, j] : pairs) {
@@ -161,11 +162,16 @@ bool Deposition::network_at_rest(CheckContacts& contacts) {
   }
   if (network_since_ < 0 || h != network_hash_) {
     network_hash_ = h;
-    network_since_ = t;
-    return false;
+    network_since_ = engine_->time();
   }
-  return t - network_since_ >= derived_.rest_window;
 }
+
+bool Deposition::network_settled() const {
+  return network_quiet_ && network_since_ >= 0 &&
+         engine_->time() - network_since_ >= derived_.rest_window;
+}
+
+bool Deposition::network_at_rest() const { return network_held_ && network_settled(); }
 
 namespace {
 // Steps of the engine's clock (time += dt per step, the same float recurrence) from `t`
@@ -214,12 +220,13 @@ void Deposition::update_sleep(CheckContacts& contacts) {
     if (clearance(pile) <= sleep_reach()) e.wake_all();
     return;
   }
+  // No contact at a sliding, rolling or twisting limit (track_network ran at this check).
+  if (!network_quiet_) return;
   const std::vector<Contact>& cs = contacts.get();
-  for (const Contact& c : cs)
-    if (c.flags & kAtLimit) return;  // something slides, rolls or twists: not at rest
   const std::vector<std::uint8_t> pile = held_by_floor(cs, n);
   std::size_t held = 0, moving = 0;
   double ke = 0;
+  bool slow = true;
   const double v_lim = config_.rest_speed * config_.u0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!pile[i]) {
@@ -229,11 +236,14 @@ void Deposition::update_sleep(CheckContacts& contacts) {
     ++held;
     const Vec3& v = e.velocities()[i];
     const Vec3& w = e.angular_velocities()[i];
-    if (v.norm() >= v_lim || w.norm() * r[i] >= v_lim) return;
+    if (v.norm() >= v_lim || w.norm() * r[i] >= v_lim) slow = false;
     ke += e.translational_energy(i) + e.rotational_energy(i);
   }
   if (moving == 0 || held == 0) return;
-  if (ke / static_cast<double>(held) >= rest_energy_limit()) return;
+  // At rest by the speed rule's limits, or by the network rule's: the same touching pairs,
+  // none at a limit, for rest_window (what is left is elastic ringing about the network).
+  const bool at_rest = slow && ke / static_cast<double>(held) < rest_energy_limit();
+  if (!at_rest && !network_settled()) return;
   // Twice the wake distance, so that a pile does not fall asleep just to be woken.
   if (clearance(pile) <= 2 * sleep_reach()) return;
   e.freeze(pile);
@@ -273,11 +283,12 @@ StopReason Deposition::advance(std::int64_t steps) {
         engine_->update_frozen(config_.freeze_depth * derived_.r_p, config_.freeze_displacement * derived_.r_p);
       // Listed once per check for both rules (freezing and waking change no contact).
       CheckContacts contacts{*engine_, std::nullopt};
+      if (inserted_ >= config_.n) track_network(contacts);
       update_sleep(contacts);
       const double dist = distance_to_rest();
       if (inserted_ >= config_.n && dist < 1) {
         status_ = StopReason::AtRest;
-      } else if (inserted_ >= config_.n && network_at_rest(contacts)) {
+      } else if (inserted_ >= config_.n && network_at_rest()) {
         status_ = StopReason::AtRest;
         network_rest_ = true;
       } else {

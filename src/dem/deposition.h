@@ -26,9 +26,9 @@
 // ratios above) has made no new low (1 % below the lowest so far) for stall_time.
 //
 // Sleeping pile (once all N are in, pile_sleep on): when the spheres held by the floor are
-// at rest by the limits above with no contact at a limit, and every other sphere is far
-// above them, they are frozen as they are (Engine::freeze) until one of those comes within
-// reach; src/dem/README.md, "The sleeping pile".
+// at rest by the speed limits above, or by the network rule's (their network settled), with
+// no contact at a limit, and every other sphere is far above them, they are frozen as they
+// are (Engine::freeze) until one of those comes within reach; src/dem/README.md, "The sleeping pile".
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -100,9 +100,6 @@ class Deposition {
   /// The stop rule's limit on the mean kinetic energy per sphere, rest_energy (1/2) m U0^2 (J).
   double rest_energy_limit() const;
   void check_stall(double distance);
-  /// The network rule: true once the contact network (which pairs touch) has stayed the
-  /// same, with every sphere held by the floor through contacts and no contact at a
-  /// sliding, rolling or twisting limit, for rest_window (src/dem/README.md, "The deposition protocol").
   /// The engine's contact list, made at most once per stop-rule check (on first use).
   struct CheckContacts {
     const Engine& engine;
@@ -112,11 +109,19 @@ class Deposition {
       return *list;
     }
   };
-  bool network_at_rest(CheckContacts& contacts);
+  /// Follows the contact network at a check once all spheres are in: whether a contact is
+  /// at a limit, whether every sphere is held by the floor, since when the touching pairs
+  /// have been the same (none at a limit throughout).
+  void track_network(CheckContacts& contacts);
+  /// The same pairs, none at a limit, for rest_window (as of the last track_network).
+  bool network_settled() const;
+  /// The network rule: the network has settled and every sphere is held by the floor
+  /// through contacts (src/dem/README.md, "The deposition protocol").
+  bool network_at_rest() const;
   /// The sleeping pile (src/dem/README.md, "The sleeping pile"), at every check once all
   /// spheres are in: puts the spheres held by the floor to sleep when they are at rest by
-  /// the stop rule and every other sphere is far above them; wakes them before one can
-  /// reach them.
+  /// the speed rule's limits or their network has settled, and every other sphere is far
+  /// above them; wakes them before one can reach them.
   void update_sleep(CheckContacts& contacts);
   /// The distance within which a sphere that has not landed wakes the pile (m).
   double sleep_reach() const;
@@ -134,6 +139,8 @@ class Deposition {
   std::uint64_t network_hash_ = 0;  // hash of the sorted contact pairs at the last check
   double network_since_ = -1;       // since when that network has held, still (s); -1: not
   bool network_rest_ = false;       // the run came to rest by the network rule
+  bool network_quiet_ = false;      // last check: no contact at a limit (not checkpointed:
+  bool network_held_ = false;       //   recomputed at every check before use)
   std::int64_t sleeps_ = 0;         // times the pile fell asleep
   std::int64_t slept_steps_ = 0;    // steps during which it slept
 };

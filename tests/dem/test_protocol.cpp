@@ -311,8 +311,9 @@ TEST(Deposition, FreezingIsDeterministicAndResumesBitIdentically) {
   std::filesystem::remove_all(dir);
 }
 
-// The sleeping pile: once all spheres are in, a pile at rest by the stop rule is not
-// integrated while a rebounding sphere flies above it. While it sleeps its spheres keep
+// The sleeping pile: once all spheres are in, a pile at rest by the speed rule's limits, or
+// whose network has settled by the network rule's (it may still ring), is not integrated
+// while a rebounding sphere flies above it. While it sleeps its spheres keep
 // their state bit for bit, the flying spheres move bit for bit as in the run without sleep,
 // and no sphere touches a sleeping one; the run comes to rest on the same contacts, its
 // spheres within a ringing amplitude of the run without sleep. A checkpoint written while
@@ -330,7 +331,7 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
   off.pile_sleep = false;
   Deposition on(c), ref(off);
   std::vector<Vec3> x0, v0, w0;
-  int sleeps = 0;
+  int sleeps = 0, ringing = 0;
   bool was = false;
   std::int64_t changed = 0, apart = 0, mixed = 0, checked = 0;
   std::int64_t ck_step = -1;
@@ -345,6 +346,10 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
       x0 = e.positions();
       v0 = e.velocities();
       w0 = e.angular_velocities();
+      double v_pile = 0;  // above the speed rule's limit: asleep by its settled network
+      for (std::size_t i = 0; i < e.size(); ++i)
+        if (e.frozen(i)) v_pile = std::max({v_pile, v0[i].norm(), w0[i].norm() * e.radii()[i]});
+      ringing += v_pile >= c.rest_speed * c.u0;
     }
     if (was && !now) {  // woken: every moving sphere is still wholly above the slept pile
       double top = 0, low = INFINITY;
@@ -377,6 +382,7 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
   ASSERT_EQ(ref.status(), StopReason::AtRest);
   const auto a = on.snapshot(), b = ref.snapshot();
   EXPECT_GT(sleeps, 0);  // the test exercises a sleeping pile
+  EXPECT_GT(ringing, 0);  // and one put to sleep by its network while it still rings
   EXPECT_GT(std::stod(a.metadata.at("pile_sleep_steps")), 0);
   EXPECT_EQ(a.metadata.at("pile_sleeps"), std::to_string(sleeps));
   EXPECT_EQ(a.metadata.at("pile_sleep"), "on");
@@ -392,8 +398,9 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
   for (std::size_t i = 0; i < a.position.size(); ++i)
     moved = std::max(moved, (a.position[i] - b.position[i]).norm() / a.radius[i]);
   EXPECT_LT(moved, 0.05);
-  std::printf("sleeping pile: %d sleeps, %s of %lld steps asleep; largest displacement against "
-              "the run without sleep %.3g r_p\n", sleeps, a.metadata.at("pile_sleep_steps").c_str(),
+  std::printf("sleeping pile: %d sleeps (%d by the network, ringing), %s of %lld steps asleep; "
+              "largest displacement against the run without sleep %.3g r_p\n", sleeps, ringing,
+              a.metadata.at("pile_sleep_steps").c_str(),
               static_cast<long long>(on.engine().steps()), moved);
 
   // Resumed while asleep: the same run, bit for bit.

@@ -794,18 +794,27 @@ void Engine::check_finite() const {
 }
 
 double Engine::pile_top() const {
+  // Union-find over the active contacts with the floor as node n: only spheres held by the
+  // floor are the pile. Two spheres that touch in flight (a rebounder that caught a falling
+  // one) are not, and counting them would lift the injection plane and the lid by up to H.
   const std::size_t n = x_.size();
-  double top = 0;
-  auto see = [&](std::size_t i) { top = std::max(top, x_[i][2] + r_[i]); };
+  std::vector<std::uint32_t> root(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) root[i] = static_cast<std::uint32_t>(i);
+  auto find = [&](std::uint32_t i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  auto unite = [&](std::uint32_t i, std::uint32_t j) { root[find(i)] = find(j); };
   for (std::size_t i = 0; i < n; ++i)
-    if (wall_state_[i].active) see(i);
+    if (wall_state_[i].active) unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n));
   if (row_start_.size() == n + 1)
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e)
-        if (state_[e].active) {
-          see(i);
-          see(nbr_[e]);
-        }
+        if (state_[e].active) unite(static_cast<std::uint32_t>(i), nbr_[e]);
+  double top = 0;
+  const std::uint32_t floor = find(static_cast<std::uint32_t>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    if (find(static_cast<std::uint32_t>(i)) == floor) top = std::max(top, x_[i][2] + r_[i]);
   return top;
 }
 

@@ -141,8 +141,9 @@ class Engine {
   /// Wakes every frozen sphere.
   void wake_all();
 
-  /// Top of the pile: the highest z + r of a sphere touching the floor or another sphere
-  /// (m); 0 when none touches anything.
+  /// Top of the pile: the highest z + r of a sphere held by the floor through contacts
+  /// (m); 0 when none touches the floor. Spheres touching each other in flight are not the
+  /// pile.
   double pile_top() const;
   EnergyReport energy() const;
   /// Kinetic energies of sphere i (J): (1/2) m v^2 and (1/2) (2/5 m r^2) omega^2.

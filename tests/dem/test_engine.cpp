@@ -376,3 +376,33 @@ TEST(NeighbourList, FarInjectionNeedsNoRebuildNearOneDoes) {
   EXPECT_EQ(e.rebuilds(), built + 1);
   EXPECT_TRUE(e.contacts().empty());  // nothing touches: only the list was at stake
 }
+
+// The top of the pile is that of the spheres held by the floor through contacts: a pair that
+// touches in flight (a rebounder that caught a falling sphere) does not lift it, whereas the
+// same pair resting on the pile does.
+TEST(PileTop, SpheresTouchingInFlightAreNotThePile) {
+  const auto m = model("jkr", 0.05, "tsuji", 0.5, "mindlin", 0.3, "sds", 2e-9, "marshall");
+  EngineSettings s;
+  s.box_x = s.box_y = 20 * kRadius;
+  s.gravity = Vec3::Zero();
+  s.dt = 5e-9;
+  Engine e(m, m, kMat, kMat, s);
+  const double touch = 1.999 * kRadius;  // centre distance of two touching spheres
+  e.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius), Vec3::Zero(), kRadius);  // on the floor
+  e.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + touch), Vec3::Zero(), kRadius);  // on it
+  e.add_particle(Vec3(12 * kRadius, 12 * kRadius, 30 * kRadius), Vec3::Zero(), kRadius);  // a pair in flight
+  e.add_particle(Vec3(12 * kRadius, 12 * kRadius, 30 * kRadius + touch), Vec3::Zero(), kRadius);
+  e.step();
+  ASSERT_EQ(e.contacts().size(), 3u);  // floor-0, 0-1, 2-3
+  const double pile = 0.999 * kRadius + touch + kRadius;
+  EXPECT_NEAR(e.pile_top(), pile, 1e-3 * kRadius);
+  // The same pair once it rests on the pile: now it is its top.
+  Engine f(m, m, kMat, kMat, s);
+  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius), Vec3::Zero(), kRadius);
+  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + touch), Vec3::Zero(), kRadius);
+  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + 2 * touch), Vec3::Zero(), kRadius);
+  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + 3 * touch), Vec3::Zero(), kRadius);
+  f.step();
+  ASSERT_EQ(f.contacts().size(), 4u);
+  EXPECT_NEAR(f.pile_top(), 0.999 * kRadius + 3 * touch + kRadius, 1e-3 * kRadius);
+}

@@ -11,9 +11,13 @@ set format x '10^{%L}'
 set xlabel '{/Symbol m}_f'
 set ylabel 'Z'
 plot 'data.dat' index 0 using 1:4:5 with yerrorbars pt 7 lc 1 title 'Ad = 0.05', \
+     'model.dat' index 0 using 1:4 with lines lc 1 notitle, \
      'data.dat' index 1 using 1:4:5 with yerrorbars pt 7 lc 2 title 'Ad = 0.96', \
+     'model.dat' index 1 using 1:4 with lines lc 2 notitle, \
      'data.dat' index 2 using 1:4:5 with yerrorbars pt 7 lc 3 title 'Ad = 8', \
-     'data.dat' index 3 using 1:4:5 with yerrorbars pt 7 lc 4 title 'Ad = 48'
+     'model.dat' index 2 using 1:4 with lines lc 3 notitle, \
+     'data.dat' index 3 using 1:4:5 with yerrorbars pt 7 lc 4 title 'Ad = 48', \
+     'model.dat' index 3 using 1:4 with lines lc 4 notitle
 set terminal svg size 900,600 enhanced
 set output out.'.svg'
 replot

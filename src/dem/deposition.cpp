@@ -110,26 +110,6 @@ void Deposition::check_stall(double distance) {
 }
 
 namespace {
-// Which spheres hang on the floor through contacts (1) and which do not (0): union-find over
-// the contacts with the floor as node n. A pair flying after a rebound keeps its one
-// contact, so "touches something" is not enough.
-std::vector<std::uint8_t> held_by_floor(const std::vector<Contact>& cs, std::size_t n) {
-  std::vector<std::size_t> root(n + 1);
-  for (std::size_t i = 0; i <= n; ++i) root[i] = i;
-  auto find = [&](std::size_t i) {
-    while (root[i] != i) i = root[i] = root[root[i]];
-    return i;
-  };
-  for (const Contact& c : cs) {
-    const std::size_t i = static_cast<std::size_t>(c.i), j = c.j >= 0 ? static_cast<std::size_t>(c.j) : n;
-    root[find(i)] = find(j);
-  }
-  std::vector<std::uint8_t> held(n);
-  const std::size_t floor = find(n);
-  for (std::size_t i = 0; i < n; ++i) held[i] = find(i) == floor ? 1 : 0;
-  return held;
-}
-
 constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling | kContactTwisting;
 }  // namespace
 
@@ -137,7 +117,6 @@ void Deposition::track_network(CheckContacts& contacts) {
   network_quiet_ = network_held_ = false;
   if (derived_.rest_window <= 0) return;
   const std::vector<Contact>& cs = contacts.get();
-  const std::size_t n = engine_->size();
   std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
   pairs.reserve(cs.size());
   bool quiet = true;
@@ -150,7 +129,7 @@ void Deposition::track_network(CheckContacts& contacts) {
     return;
   }
   network_quiet_ = true;
-  const std::vector<std::uint8_t> held = held_by_floor(cs, n);
+  const std::vector<std::uint8_t> held = engine_->held_by_floor();
   network_held_ = std::find(held.begin(), held.end(), 0) == held.end();
   // Whether every sphere is held does not enter the clock: a sphere becomes held (or stops
   // being held) only by a contact that forms (or breaks), which changes the hash anyway.
@@ -222,8 +201,7 @@ void Deposition::update_sleep(CheckContacts& contacts) {
   }
   // No contact at a sliding, rolling or twisting limit (track_network ran at this check).
   if (!network_quiet_) return;
-  const std::vector<Contact>& cs = contacts.get();
-  const std::vector<std::uint8_t> pile = held_by_floor(cs, n);
+  const std::vector<std::uint8_t> pile = e.held_by_floor();
   std::size_t held = 0, moving = 0;
   double ke = 0;
   bool slow = true;

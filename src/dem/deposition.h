@@ -7,8 +7,8 @@
 // that time it is placed at (x, y, z_top + H) with x, y uniform in [0, L) from a
 // counter-based hash of (seed, k, attempt), so no generator state exists; z_top is the
 // top of the pile (the highest point of a sphere held by the floor through contacts;
-// spheres touching each other in flight are not the pile; 0 before the first landing), so that the plane rises with a loose pile and every
-// sphere falls H onto it. An attempt is refused if any sphere lies within
+// spheres touching each other in flight are not the pile; 0 before the first landing), so
+// that the plane rises with a loose pile and every sphere falls H onto it. An attempt is refused if any sphere lies within
 // r_k + r_j + delta_C (no overlap, not even inside the JKR tail); after insert_tries
 // refused attempts the sphere waits for the next step (counted). A reflecting lid one
 // diameter above the injection plane (never lowered) sends spheres that rebound off the

@@ -793,10 +793,8 @@ void Engine::check_finite() const {
                            " (time step too large?)");
 }
 
-double Engine::pile_top() const {
-  // Union-find over the active contacts with the floor as node n: only spheres held by the
-  // floor are the pile. Two spheres that touch in flight (a rebounder that caught a falling
-  // one) are not, and counting them would lift the injection plane and the lid by up to H.
+std::vector<std::uint8_t> Engine::held_by_floor() const {
+  // Union-find over the active contacts with the floor as node n.
   const std::size_t n = x_.size();
   std::vector<std::uint32_t> root(n + 1);
   for (std::size_t i = 0; i <= n; ++i) root[i] = static_cast<std::uint32_t>(i);
@@ -811,10 +809,19 @@ double Engine::pile_top() const {
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e)
         if (state_[e].active) unite(static_cast<std::uint32_t>(i), nbr_[e]);
-  double top = 0;
+  std::vector<std::uint8_t> held(n);
   const std::uint32_t floor = find(static_cast<std::uint32_t>(n));
-  for (std::size_t i = 0; i < n; ++i)
-    if (find(static_cast<std::uint32_t>(i)) == floor) top = std::max(top, x_[i][2] + r_[i]);
+  for (std::size_t i = 0; i < n; ++i) held[i] = find(static_cast<std::uint32_t>(i)) == floor ? 1 : 0;
+  return held;
+}
+
+double Engine::pile_top() const {
+  // Only spheres held by the floor are the pile: two that touch in flight (a rebounder that
+  // caught a falling one) would lift the injection plane and the lid by up to H.
+  const std::vector<std::uint8_t> held = held_by_floor();
+  double top = 0;
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    if (held[i]) top = std::max(top, x_[i][2] + r_[i]);
   return top;
 }
 

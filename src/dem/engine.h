@@ -141,6 +141,9 @@ class Engine {
   /// Wakes every frozen sphere.
   void wake_all();
 
+  /// Which spheres hang on the floor through contacts (1) and which do not (0). A pair
+  /// flying after a rebound keeps its one contact, so "touches something" is not enough.
+  std::vector<std::uint8_t> held_by_floor() const;
   /// Top of the pile: the highest z + r of a sphere held by the floor through contacts
   /// (m); 0 when none touches the floor. Spheres touching each other in flight are not the
   /// pile.

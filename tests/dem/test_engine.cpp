@@ -386,23 +386,23 @@ TEST(PileTop, SpheresTouchingInFlightAreNotThePile) {
   s.box_x = s.box_y = 20 * kRadius;
   s.gravity = Vec3::Zero();
   s.dt = 5e-9;
-  Engine e(m, m, kMat, kMat, s);
   const double touch = 1.999 * kRadius;  // centre distance of two touching spheres
-  e.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius), Vec3::Zero(), kRadius);  // on the floor
-  e.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + touch), Vec3::Zero(), kRadius);  // on it
-  e.add_particle(Vec3(12 * kRadius, 12 * kRadius, 30 * kRadius), Vec3::Zero(), kRadius);  // a pair in flight
-  e.add_particle(Vec3(12 * kRadius, 12 * kRadius, 30 * kRadius + touch), Vec3::Zero(), kRadius);
+  // `count` touching spheres stacked upwards from centre height z.
+  auto column = [&](Engine& e, double x, double z, int count) {
+    for (int q = 0; q < count; ++q) e.add_particle(Vec3(x, x, z + q * touch), Vec3::Zero(), kRadius);
+  };
+  const double z_floor = 0.999 * kRadius;  // touching the floor
+  Engine e(m, m, kMat, kMat, s);
+  column(e, 5 * kRadius, z_floor, 2);       // two on the floor
+  column(e, 12 * kRadius, 30 * kRadius, 2);  // a pair in flight
   e.step();
   ASSERT_EQ(e.contacts().size(), 3u);  // floor-0, 0-1, 2-3
-  const double pile = 0.999 * kRadius + touch + kRadius;
-  EXPECT_NEAR(e.pile_top(), pile, 1e-3 * kRadius);
+  EXPECT_NEAR(e.pile_top(), z_floor + touch + kRadius, 1e-3 * kRadius);
+  EXPECT_EQ(e.held_by_floor(), (std::vector<std::uint8_t>{1, 1, 0, 0}));
   // The same pair once it rests on the pile: now it is its top.
   Engine f(m, m, kMat, kMat, s);
-  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius), Vec3::Zero(), kRadius);
-  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + touch), Vec3::Zero(), kRadius);
-  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + 2 * touch), Vec3::Zero(), kRadius);
-  f.add_particle(Vec3(5 * kRadius, 5 * kRadius, 0.999 * kRadius + 3 * touch), Vec3::Zero(), kRadius);
+  column(f, 5 * kRadius, z_floor, 4);
   f.step();
   ASSERT_EQ(f.contacts().size(), 4u);
-  EXPECT_NEAR(f.pile_top(), 0.999 * kRadius + 3 * touch + kRadius, 1e-3 * kRadius);
+  EXPECT_NEAR(f.pile_top(), z_floor + 3 * touch + kRadius, 1e-3 * kRadius);
 }

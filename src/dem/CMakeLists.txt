@@ -7,3 +7,6 @@ add_library(pack_dem STATIC
 target_link_libraries(pack_dem PUBLIC pack_core pack_csv)
 find_package(OpenMP REQUIRED)
 target_link_libraries(pack_dem PUBLIC OpenMP::OpenMP_CXX)
+# std::sqrt is exact (IEEE 754) either way; without errno it is one instruction instead of
+# a test and a branch to libm for negative arguments, which never occur here.
+set_source_files_properties(engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -34,10 +34,16 @@ using mechanics::reduced_radius;
 using mechanics::jkr_pulloff_force;      // F_C = (3/2) pi w R
 using mechanics::jkr_zero_load_radius;   // a0 = (9 pi (w/2) R^2 / E*)^(1/3)
 using mechanics::jkr_pulloff_distance;   // delta_C = a0^2 / (2 6^(1/3) R)
-/// F_ne = F_C [4 (a/a0)^3 - 4 (a/a0)^(3/2)] (src/CONVENTIONS.md; Marshall 2009). N.
+/// F_ne = F_C [4 (a/a0)^3 - 4 (a/a0)^(3/2)] (src/CONVENTIONS.md; Marshall 2009) in terms
+/// of the root s = sqrt(a/a0) that the overlap inversion works with: 4 F_C s^3 (s^3 - 1).
+/// The engine keeps s from the inversion and so skips a division and a square root. N.
+inline double jkr_force_from_root(double s, double f_c) noexcept {
+  const double s3 = s * s * s;
+  return 4 * f_c * s3 * (s3 - 1);
+}
+/// F_ne(a) (see jkr_force_from_root). N.
 inline double jkr_force(double a, double a0, double f_c) noexcept {
-  const double x = a / a0, x32 = x * std::sqrt(x);
-  return f_c * (4 * x * x * x - 4 * x32);
+  return jkr_force_from_root(std::sqrt(a / a0), f_c);
 }
 /// delta = delta_C 6^(1/3) [2 (a/a0)^2 - (4/3)(a/a0)^(1/2)] (src/CONVENTIONS.md). m.
 inline double jkr_overlap(double a, double a0, double delta_c) noexcept {
@@ -55,8 +61,8 @@ inline constexpr double kJkrPulloffS = 0.55032120814910446;  // 6^(-1/3)
 /// m^3 + (d/2) m - 1/18 = 0 (largest real root m > 0), and the largest root is
 /// s = [sqrt(2m) + sqrt(-2m + (4/3)/sqrt(2m))] / 2.
 /// Valid for delta >= -delta_C; below that the contact does not exist and the pull-off
-/// radius is returned. a0, delta_C > 0. Returns a (m).
-inline double jkr_contact_radius(double delta, double a0, double delta_c) noexcept {
+/// root is returned. delta_C > 0. Returns s = sqrt(a/a0).
+inline double jkr_root(double delta, double delta_c) noexcept {
   const double d = delta / (kCbrt6 * delta_c);
   const double p3 = d / 6.0;             // P/3 with P = d/2
   const double q2 = -1.0 / 36.0;         // Q/2 with Q = -1/18
@@ -80,18 +86,24 @@ inline double jkr_contact_radius(double delta, double a0, double delta_c) noexce
   // closed form (f' = 4 s^3 - 2/3 vanishes only at the pull-off point itself).
   const double fp = 4 * s * s * s - 2.0 / 3.0;
   if (fp > 1e-3) s -= (s * s * s * s - 2.0 / 3.0 * s - 0.5 * d) / fp;
+  return s;
+}
+/// a(delta) on the stable JKR branch, a0 s^2 with s = jkr_root(delta, delta_C) (m).
+inline double jkr_contact_radius(double delta, double a0, double delta_c) noexcept {
+  const double s = jkr_root(delta, delta_c);
   return a0 * s * s;
 }
 
-/// a(delta) by Newton's method on f(s) = s^4 - (2/3) s - d/2 (see jkr_contact_radius),
-/// warm-started from a previous contact radius `a_guess` (m). f is convex and increasing
+/// s = sqrt(a/a0) by Newton's method on f(s) = s^4 - (2/3) s - d/2 (see jkr_root),
+/// warm-started from the root of a previous step, `s_guess`. f is convex and increasing
 /// for s above the pull-off value, so from any start there Newton overshoots at most once
 /// and then converges monotonically. Falls back to the closed form if the guess is
-/// unusable or 20 iterations do not converge. `iterations` receives the count.
-inline double jkr_contact_radius_newton(double delta, double a0, double delta_c, double a_guess,
-                                        int* iterations = nullptr) noexcept {
+/// unusable or 20 iterations do not converge. `iterations` receives the count (-1: the
+/// closed form).
+inline double jkr_root_newton(double delta, double delta_c, double s_guess,
+                              int* iterations = nullptr) noexcept {
   const double d = delta / (kCbrt6 * delta_c);
-  double s = std::sqrt(a_guess / a0);
+  double s = s_guess;
   int it = 0;
   double prev = INFINITY;
   if (s > kJkrPulloffS * 1.001 && d > -1.0 / kCbrt6) {
@@ -109,13 +121,19 @@ inline double jkr_contact_radius_newton(double delta, double a0, double delta_c,
       const double fp = 4 * s * s * s - 2.0 / 3.0;
       if (as <= 1e-15 * s || (as <= 1e-8 * s && fp > 0.1) || (it > 1 && as >= prev)) {
         if (iterations) *iterations = it + 1;
-        return a0 * s * s;
+        return s;
       }
       prev = as;
     }
   }
   if (iterations) *iterations = -1;  // closed form used
-  return jkr_contact_radius(delta, a0, delta_c);
+  return jkr_root(delta, delta_c);
+}
+/// a(delta) by jkr_root_newton, warm-started from a previous contact radius `a_guess` (m).
+inline double jkr_contact_radius_newton(double delta, double a0, double delta_c, double a_guess,
+                                        int* iterations = nullptr) noexcept {
+  const double s = jkr_root_newton(delta, delta_c, std::sqrt(a_guess / a0), iterations);
+  return a0 * s * s;
 }
 
 // ---------------------------------------------------------------- reduced stiffness
@@ -253,10 +271,12 @@ inline double twisting_limit(double a, double f_s_crit) noexcept {
   return 3 * std::numbers::pi * a * f_s_crit / 16;
 }
 /// Rolling stiffness k_R = 4 F_C (a/a0)^(3/2) (Marshall 2009; Dominik & Tielens 1995):
-/// the rolling torque is k_R times the rolling displacement xi_R (m). Units N.
+/// the rolling torque is k_R times the rolling displacement xi_R (m); here from the root
+/// s = sqrt(a/a0), 4 F_C s^3. Units N.
+inline double rolling_stiffness_from_root(double f_c, double s) noexcept { return 4 * f_c * s * s * s; }
+/// k_R(a) with s = sqrt(a/a0) (see rolling_stiffness_from_root). N.
 inline double rolling_stiffness(double f_c, double a, double a0) noexcept {
-  const double x = a / a0;
-  return 4 * f_c * x * std::sqrt(x);
+  return rolling_stiffness_from_root(f_c, std::sqrt(a / a0));
 }
 /// Rolling limit M_r,crit = k_R xi_crit, xi_crit the critical rolling displacement (m)
 /// (Marshall 2009; Heim et al. 1999 measured xi_crit of a few nm). N m.

@@ -413,6 +413,7 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
 [[gnu::flatten]] inline bool contact_law(const PairInput& in, const PairCoefficients& c, double dt, PairState& st,
                         Vec3& force_i, Vec3& torque_i, Vec3& torque_j) {
   double a, f_ne;
+  double s = 0;  // sqrt(a/a0), the root the JKR inversion solves for (0 without adhesion)
   std::uint32_t flags = 0;
   if constexpr (kAdh) {
     // Hysteresis: formed at delta = 0 (caller), broken at delta = -delta_C (JKR; a
@@ -421,9 +422,10 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
       st = PairState{};
       return false;
     }
-    a = st.a > 0 ? k::jkr_contact_radius_newton(in.delta, st.a0, st.delta_c, st.a)
-                 : k::jkr_contact_radius(in.delta, st.a0, st.delta_c);
-    f_ne = k::jkr_force(a, st.a0, st.f_c);
+    s = st.a > 0 ? k::jkr_root_newton(in.delta, st.delta_c, std::sqrt(st.a / st.a0))
+                 : k::jkr_root(in.delta, st.delta_c);
+    a = st.a0 * s * s;
+    f_ne = k::jkr_force_from_root(s, st.f_c);
     if (in.delta < 0) flags |= kContactAdhesiveTail;
   } else {
     if (in.delta <= 0) {
@@ -469,7 +471,8 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
     torque_j += in.l_j * nxf;
   }
   if constexpr (kRoll) {
-    const double k_r = k::rolling_stiffness(f_c_res, a, st.a0);  // N (torque per m)
+    // N (torque per m); zero without adhesion (s = 0): Hertz contacts do not resist rolling.
+    const double k_r = k::rolling_stiffness_from_root(f_c_res, s);
     if (k_r > 0) {
       const Vec3 v_r = -st.r_eff * in.w_rel.cross(in.n);
       to_tangent_plane(st.xi_rolling, in.n);
@@ -479,8 +482,9 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
       double eta_r = 0;
       if constexpr (kDamp) eta_r = c.damping_alpha * std::sqrt(st.m_eff * k_lin);
       Vec3 f_r;
+      // The cap on the force spring: M_r,crit / R = k_lin xi_crit.
       if (k::spring_dashpot_slider(st.xi_rolling, v_r, k_lin, eta_r,
-                                   k::rolling_limit(k_r, st.xi_crit) / st.r_eff, dt, f_r))
+                                   k::rolling_limit(k_lin, st.xi_crit), dt, f_r))
         flags |= kContactRolling;
       // M_i = -R n x F_R = k_R n x xi_R for the spring part (energy-consistent with v_R).
       const Vec3 m = -st.r_eff * in.n.cross(f_r);
@@ -528,7 +532,7 @@ void Engine::pair_loop(bool team) {
       }
       PairInput in;
       const double r = std::sqrt(r2);
-      in.n = d / r;
+      in.n = d * (1.0 / r);  // one division, not three
       in.delta = sum_r - r;
       in.l_i = r_[i] - 0.5 * in.delta;
       in.l_j = r_[j] - 0.5 * in.delta;

@@ -340,7 +340,9 @@ DropResult drop(double skin_radii, int threads) {
 // trajectory; a contact missed by a stale list would.
 TEST(NeighbourList, SkinAndThreadsDoNotChangeTheTrajectory) {
   const DropResult ref = drop(0.1, 1);
-  EXPECT_GT(ref.contacts, 20u);  // the spheres have landed and touch
+  // The spheres have landed and touch (a snapshot of a bouncing layer: 16-25 contacts,
+  // depending on the round-off of the contact law; none would mean nothing was tested).
+  EXPECT_GT(ref.contacts, 10u);
   for (auto [skin, threads] : {std::pair{0.35, 1}, std::pair{0.1, 2}, std::pair{0.35, 2}}) {
     const DropResult r = drop(skin, threads);
     ASSERT_EQ(r.x.size(), ref.x.size());

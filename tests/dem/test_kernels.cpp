@@ -93,6 +93,31 @@ TEST(NormalJkr, InversionResidualSmallNearPulloff) {
   }
 }
 
+// The engine works with the root s = sqrt(a/a0) of the overlap law and evaluates the force
+// and the rolling stiffness from it: the root solves s^4 - (2/3) s - d/2 = 0 (d the overlap
+// in units of 6^(1/3) delta_C), warm Newton finds the closed form's root, and the root
+// forms agree with the radius forms.
+TEST(NormalJkr, RootSolvesTheOverlapLawAndGivesTheSameForce) {
+  for (double d_over_dc : {-0.999, -0.5, 0.0, 0.3, 1.0, 5.0, 40.0}) {
+    const double delta = d_over_dc * kDc, d = delta / (k::kCbrt6 * kDc);
+    const double s = k::jkr_root(delta, kDc);
+    EXPECT_NEAR(s * s * s * s - 2.0 / 3.0 * s - 0.5 * d, 0.0, 1e-14 * (1 + std::fabs(d)))
+        << "delta/delta_C " << d_over_dc;
+    EXPECT_NEAR(kA0 * s * s, k::jkr_contact_radius(delta, kA0, kDc), 1e-15 * kA0);
+    int it = 0;
+    EXPECT_NEAR(k::jkr_root_newton(delta, kDc, s * 1.001, &it), s, 2e-15 * s);
+    EXPECT_GT(it, 0) << "delta/delta_C " << d_over_dc;
+    const double a = kA0 * s * s;
+    EXPECT_NEAR(k::jkr_force_from_root(s, kFc), k::jkr_force(a, kA0, kFc), 1e-13 * kFc);
+    EXPECT_NEAR(k::rolling_stiffness_from_root(kFc, s), k::rolling_stiffness(kFc, a, kA0),
+                1e-14 * k::rolling_stiffness(kFc, a, kA0));
+  }
+  // An unusable guess (below the pull-off root) falls back to the closed form.
+  int it = 0;
+  EXPECT_DOUBLE_EQ(k::jkr_root_newton(kDc, kDc, 0.5, &it), k::jkr_root(kDc, kDc));
+  EXPECT_EQ(it, -1);
+}
+
 TEST(NormalJkr, WarmNewtonMatchesClosedForm) {
   const double x_c = std::pow(1.0 / 6.0, 2.0 / 3.0);
   int max_it = 0, sum_it = 0;

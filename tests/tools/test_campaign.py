@@ -126,6 +126,12 @@ def phase_grid(wf):
     check("![fig. 4](" in rep and fig3a,
           "REPORT.md: figures embedded as images (fig. 3a, fit-eos's collapse at Ad = 48, when it is usable)")
     check("## Explanations of disagreements" in rep, "REPORT.md: a marked place for the lead's explanations")
+    # Every packing at rest appears in the values table with its phi (three decimals).
+    values = rep.split("## Values so far", 1)[-1].split("## Provenance", 1)[0]
+    at_rest = rows(os.path.join(wf.results, "results_at_rest.csv"))
+    check("## Values so far" in rep and at_rest and
+          all(f"{1.0 / (1.0 + float(r['omega'])):.3f} / {float(r['Z']):.2f} (1)" in values for r in at_rest),
+          "REPORT.md: the values table shows every packing at rest (one seed per point here)")
 
 
 def phase_rerun(wf):

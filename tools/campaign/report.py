@@ -573,6 +573,28 @@ def coverage(c):
     return lines
 
 
+def values_so_far(c):
+    """phi and Z of every grid point with a packing at rest, finished or not: the claims wait
+    for all seeds, but a user watching a running campaign sees what is there."""
+    lines = ["Mean over the packings at rest so far, `phi / Z (n)` with n their number; `±` the "
+             "point's standard error as in the claims (from two seeds on). Points with fewer than "
+             f"{c.n_seeds} seed(s) are provisional and enter no claim.", "",
+             "| Ad \\ mu_f | " + " | ".join(f"{m:g}" for m in c.mus) + " |",
+             "|---|" + "---|" * len(c.mus)]
+    for a in c.ads:
+        cells = []
+        for m in c.mus:
+            p = c.point(a, m)
+            if p.n_rest == 0:
+                cells.append("·")
+            elif p.n_rest > 1:
+                cells.append(f"{p.phi:.3f} ± {p.phi_err:.3f} / {p.z:.2f} ± {p.z_err:.2f} ({p.n_rest})")
+            else:
+                cells.append(f"{p.phi:.3f} / {p.z:.2f} (1)")
+        lines.append(f"| {a:g} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def provenance(c):
     def distinct(col):
         vals = sorted({r.get(col, "") for r in c.rows})
@@ -638,6 +660,7 @@ def write_report(c, out, notes_path):
         v = f"**{v}**" if x["verdict"] in ("agree", "disagree") else v
         L.append(f"| {x['id']} | {esc(x['claim'])} | {esc(x['paper'])} | {esc(x['ours'])} | {esc(x['rule'])} | {esc(v)} |")
     L += ["", "## Coverage (packings at rest / seeds per grid point)", ""] + coverage(c)
+    L += ["", "## Values so far (phi / Z per grid point)", ""] + values_so_far(c)
     L += ["", "## Provenance", ""] + provenance(c)
     L += ["", "## Figures", ""]
     for name, fig, what in FIGURES:

@@ -129,8 +129,8 @@ void Deposition::track_network(CheckContacts& contacts) {
     return;
   }
   network_quiet_ = true;
-  const std::vector<std::uint8_t> held = engine_->held_by_floor();
-  network_held_ = std::find(held.begin(), held.end(), 0) == held.end();
+  network_pile_ = engine_->held_by_floor();
+  network_held_ = std::find(network_pile_.begin(), network_pile_.end(), 0) == network_pile_.end();
   // Whether every sphere is held does not enter the clock: a sphere becomes held (or stops
   // being held) only by a contact that forms (or breaks), which changes the hash anyway.
   std::sort(pairs.begin(), pairs.end());
@@ -199,9 +199,10 @@ void Deposition::update_sleep(CheckContacts& contacts) {
     if (clearance(pile) <= sleep_reach()) e.wake_all();
     return;
   }
-  // No contact at a sliding, rolling or twisting limit (track_network ran at this check).
+  // No contact at a sliding, rolling or twisting limit (track_network ran at this check and
+  // then also found the pile).
   if (!network_quiet_) return;
-  const std::vector<std::uint8_t> pile = e.held_by_floor();
+  const std::vector<std::uint8_t>& pile = network_pile_;
   std::size_t held = 0, moving = 0;
   double ke = 0;
   bool slow = true;

@@ -141,6 +141,7 @@ class Deposition {
   bool network_rest_ = false;       // the run came to rest by the network rule
   bool network_quiet_ = false;      // last check: no contact at a limit (not checkpointed:
   bool network_held_ = false;       //   recomputed at every check before use)
+  std::vector<std::uint8_t> network_pile_;  // held_by_floor() of that check, when quiet
   std::int64_t sleeps_ = 0;         // times the pile fell asleep
   std::int64_t slept_steps_ = 0;    // steps during which it slept
 };

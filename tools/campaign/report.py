@@ -550,21 +550,25 @@ FIGURES = [
 ]
 
 
-def coverage(c):
+def grid_table(c, cell):
+    """A Markdown table over the grid, Ad down and mu_f across, `cell(point)` in each cell."""
     lines = ["| Ad \\ mu_f | " + " | ".join(f"{m:g}" for m in c.mus) + " |",
              "|---|" + "---|" * len(c.mus)]
     for a in c.ads:
-        cells = []
-        for m in c.mus:
-            p = c.point(a, m)
-            if p.n_rows == 0:
-                cells.append("·")
-            else:
-                s = f"{p.n_rest}/{c.n_seeds}"
-                if p.n_rows > p.n_rest:
-                    s += f" ({p.n_rows - p.n_rest} not at rest)"
-                cells.append(s)
-        lines.append(f"| {a:g} | " + " | ".join(cells) + " |")
+        lines.append(f"| {a:g} | " + " | ".join(cell(c.point(a, m)) for m in c.mus) + " |")
+    return lines
+
+
+def coverage(c):
+    def cell(p):
+        if p.n_rows == 0:
+            return "·"
+        s = f"{p.n_rest}/{c.n_seeds}"
+        if p.n_rows > p.n_rest:
+            s += f" ({p.n_rows - p.n_rest} not at rest)"
+        return s
+
+    lines = grid_table(c, cell)
     stuck = [r for r in c.rows if r["at_rest"] != "1"]
     if stuck:
         lines += ["", "Packings not at rest (kept in `results.csv` with `at_rest = 0`, left out of every "
@@ -578,21 +582,16 @@ def values_so_far(c):
     for all seeds, but a user watching a running campaign sees what is there."""
     lines = ["Mean over the packings at rest so far, `phi / Z (n)` with n their number; `±` the "
              "point's standard error as in the claims (from two seeds on). Points with fewer than "
-             f"{c.n_seeds} seed(s) are provisional and enter no claim.", "",
-             "| Ad \\ mu_f | " + " | ".join(f"{m:g}" for m in c.mus) + " |",
-             "|---|" + "---|" * len(c.mus)]
-    for a in c.ads:
-        cells = []
-        for m in c.mus:
-            p = c.point(a, m)
-            if p.n_rest == 0:
-                cells.append("·")
-            elif p.n_rest > 1:
-                cells.append(f"{p.phi:.3f} ± {p.phi_err:.3f} / {p.z:.2f} ± {p.z_err:.2f} ({p.n_rest})")
-            else:
-                cells.append(f"{p.phi:.3f} / {p.z:.2f} (1)")
-        lines.append(f"| {a:g} | " + " | ".join(cells) + " |")
-    return lines
+             f"{c.n_seeds} seed(s) are provisional and enter no claim.", ""]
+
+    def cell(p):
+        if p.n_rest == 0:
+            return "·"
+        if p.n_rest > 1:
+            return f"{p.phi:.3f} ± {p.phi_err:.3f} / {p.z:.2f} ± {p.z_err:.2f} ({p.n_rest})"
+        return f"{p.phi:.3f} / {p.z:.2f} (1)"
+
+    return lines + grid_table(c, cell)
 
 
 def provenance(c):

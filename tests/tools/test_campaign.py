@@ -4,8 +4,9 @@
   1. the tiny grid (2 Ad x 2 mu_f x 1 seed, N = 100) through snakemake: one pooled row
      per packing with its provenance, the fits, the figures, REPORT.md with
      'not measured' where the grid has no data;
-  2. a rerun has nothing to do;
-  3. a deleted snapshot is made again, and only that packing, resumed from its checkpoint;
+  2. a rerun has nothing to do, also without the work directory (a fresh clone);
+  3. a packing whose row and snapshot are deleted is made again, and only that packing,
+     resumed from its checkpoint;
   4. a packing killed mid-run (snakemake, wrapper and dem-pack: SIGKILL) resumes from
      its checkpoint on the next run;
   5. packings that stop before rest (a step limit) are pooled as 'not at rest', kept out
@@ -137,12 +138,24 @@ def phase_grid(wf):
 def phase_rerun(wf):
     p = wf.run("-n")
     check(p.returncode == 0 and "Nothing to be done" in p.stdout + p.stderr, "a rerun has nothing to do")
+    # A fresh clone has the committed results but not the work directory (snapshots,
+    # checkpoints): nothing is redone either.
+    away = wf.work + ".away"
+    os.rename(wf.work, away)
+    try:
+        p = wf.run("-n")
+        check(p.returncode == 0 and "Nothing to be done" in p.stdout + p.stderr,
+              "without the work directory (a fresh clone) a rerun has nothing to do")
+    finally:
+        os.rename(away, wf.work)
 
 
 def phase_deleted_snapshot(wf):
     victim = "ad48_mu10_s1"
     before = {r["id"]: r for r in rows(os.path.join(wf.results, "results.csv"))}
     os.unlink(os.path.join(wf.work, "packings", f"{victim}.h5"))
+    check(wf.jobs() == {}, "deleted snapshot alone: its committed row stands, nothing to redo")
+    os.unlink(os.path.join(wf.results, "runs", victim, "row.csv"))
     jobs = wf.jobs()
     check(jobs.get("pack") == 1, f"deleted snapshot: exactly one packing to redo (dry run: {jobs})")
     if not check(wf.run("--cores", "2").returncode == 0, "deleted snapshot: the rerun succeeds"):

@@ -4,12 +4,15 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <numbers>
 
 #include "core/contact_mechanics.h"
 #include "core/errors.h"
 #include "core/snapshot.h"
 #include "core/version.h"
+#include "dem/impact.h"
 #include "dem/contact_kernels.h"
 
 namespace pack::dem {
@@ -154,9 +157,13 @@ const std::vector<KeyRow>& rows() {
         [](DemConfig& c, double x, const std::string& w) { c.wall_mu_f = non_negative(x, w, "wall-mu-f"); });
     num("wall-w", "J/m^2", "as particles", "work of adhesion of the floor (real)",
         [](DemConfig& c, double x, const std::string& w) { c.wall_work_adhesion = non_negative(x, w, "wall-w"); });
-    num("dt", "s", "dt-rayleigh x t_R", "time step",
+    num("dt", "s", "the time-step rule", "time step; overrides the rule (src/dem/README.md, \"Time step\")",
         [](DemConfig& c, double x, const std::string& w) { c.dt = positive(x, w, "dt"); });
-    num("dt-rayleigh", "", "0.1", "time step as a fraction of the Rayleigh time of the simulated E",
+    num("dt-rayleigh", "", "the time-step rule",
+        "time step as a fraction of the Rayleigh time of the simulated E; the rule takes the "
+        "largest of 0.15, 0.125, 0.1, 0.075, 0.05 t_R (at most t_c/30 and omega dt 0.2) whose "
+        "collisions stay within 0.015 of the converged ones in restitution, tangential ratio "
+        "and spin (0.1 was the fixed default before)",
         [](DemConfig& c, double x, const std::string& w) { c.dt_rayleigh = positive(x, w, "dt-rayleigh"); });
     num("rest-speed", "U0", "1e-3", "stop rule: max |v| and max |omega| r below this x U0",
         [](DemConfig& c, double x, const std::string& w) { c.rest_speed = positive(x, w, "rest-speed"); });
@@ -250,6 +257,31 @@ void DemConfig::read_file(const std::string& path) {
 }
 
 namespace {
+
+// The time-step rule simulates collisions of the default law (simulate_impact): JKR or
+// Hertz, Tsuji damping or none, Mindlin sliding, SDS rolling, Marshall twisting, the "jkr"
+// scaling or none, one radius.
+bool default_law_for_time_step_rule(const DemConfig& c) {
+  return (c.normal == "jkr" || c.normal == "hertz") && (c.damping == "tsuji" || c.damping == "none") &&
+         (c.sliding == "mindlin" || c.sliding == "none") && (c.rolling == "sds" || c.rolling == "none") &&
+         (c.twisting == "marshall" || c.twisting == "none") && c.scaling == "jkr" && c.r_p_spread == 0;
+}
+
+// choose_time_step costs 0.1-0.6 s (a few hundred collisions); a process that derives
+// the same run again (a resume, the tests) takes it from here. Keyed by every input.
+TimeStepChoice cached_time_step(const ImpactSetup& m, double u0, double t_r, double dt_max) {
+  static std::mutex mutex;
+  static std::map<std::string, TimeStepChoice> memo;
+  std::string key;
+  for (double x : {m.radius, m.density, m.youngs_modulus, m.poisson, m.work_adhesion, m.restitution,
+                   m.mu_f, m.theta_crit, m.reduction.factor, m.reduction.scale_adhesion ? 1.0 : 0.0,
+                   m.reduction.resting_age, u0, t_r, dt_max})
+    key += format_exact(x) + " ";
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = memo.find(key);
+  if (it == memo.end()) it = memo.emplace(key, choose_time_step(m, u0, t_r, dt_max)).first;
+  return it->second;
+}
 
 // Default stiffness reduction (src/dem/README.md, "Reduced stiffness"): the largest f at
 // which oblique impacts at speeds up to U0 keep the real material's restitution and
@@ -387,7 +419,6 @@ Derived derive(const DemConfig& c) {
   if (scale_adhesion && c.scaling == "jkr" && f > 1)
     d.resting_age = kernel::resting_contact_age(0.5 * m, r_eff, d.e_eff, d.work_adhesion_sim,
                                                 d.landing_speed);
-  d.dt = c.dt > 0 ? c.dt : c.dt_rayleigh * d.rayleigh_time;
   // Stiffest spring of the law: the normal and sliding tangent stiffness at the landing
   // impact, the rolling spring k_R R (I = 2/5 m r^2) and the twisting spring of the
   // resistance material; omega = sqrt(k / m).
@@ -402,6 +433,40 @@ Derived derive(const DemConfig& c) {
     const double fc = kernel::jkr_pulloff_force(rr, d.resting_age > 0 ? d.work_adhesion
                                                                        : d.work_adhesion_sim);
     omega = std::max(omega, std::sqrt(4 * fc * rr / (0.4 * me * r_min * r_min)));
+  }
+  if (c.dt > 0) {
+    d.dt = c.dt;
+    d.dt_rule = "--dt";
+  } else if (c.dt_rayleigh > 0) {
+    d.dt = c.dt_rayleigh * d.rayleigh_time;
+    d.dt_rule = "--dt-rayleigh";
+  } else if (default_law_for_time_step_rule(c)) {
+    // The largest step whose collisions of this material keep their converged outcome
+    // (src/dem/README.md, "Time step"), within the usual limits t_c/30 and omega dt 0.2.
+    ImpactSetup m;
+    m.radius = r_min;
+    m.density = c.rho_p;
+    m.youngs_modulus = c.youngs_modulus;
+    m.poisson = nu;
+    m.work_adhesion = adhesive ? d.work_adhesion : 0.0;
+    m.restitution = c.damping == "none" ? 1.0 : c.restitution;
+    m.mu_f = c.sliding == "none" ? 0.0 : c.mu_f;
+    // The pair's xi_crit over its reduced radius (a sphere on a sphere: r/2).
+    m.theta_crit = c.rolling == "none" || !adhesive ? 0.0 : d.xi_crit_pair / (0.5 * r_p);
+    m.reduction.factor = f;
+    m.reduction.scale_adhesion = scale_adhesion;
+    const TimeStepChoice t = cached_time_step(m, c.u0, d.rayleigh_time,
+                                              std::min(d.hertz_time / 30, 0.2 / omega));
+    d.dt = t.dt;
+    d.dt_error = t.error;
+    d.dt_rule = "impacts";
+    if (!t.met)
+      d.warnings.push_back("time-step rule: even dt = " + format_exact(t.fraction) + " t_R changes a "
+                           "collision by " + format_exact(t.error) + " (tolerance " +
+                           format_exact(kTimeStepTolerance) + "); set --dt to go smaller");
+  } else {
+    d.dt = 0.1 * d.rayleigh_time;  // the rule models the default law only
+    d.dt_rule = "0.1 t_R (non-default contact law)";
   }
   d.stiffest_omega_dt = omega * d.dt;
   if (d.dt > d.hertz_time / 10 || d.stiffest_omega_dt > 0.5)
@@ -479,6 +544,8 @@ std::map<std::string, std::string> run_metadata(const DemConfig& c, const Derive
   if (c.xi_crit) put("xi_crit", *c.xi_crit);
   else put("theta_crit", c.theta_crit);
   put("dt", d.dt);
+  m["dt_rule"] = d.dt_rule;
+  if (d.dt_rule == "impacts") put("dt_error", d.dt_error);
   put("rayleigh_time", d.rayleigh_time);
   put("hertz_time", d.hertz_time);
   m["seed"] = std::to_string(c.seed);

@@ -55,8 +55,9 @@ struct DemConfig {
   // Floor: same law; its own values if set (negative: same as the particles).
   double wall_youngs_modulus = -1, wall_mu_f = -1, wall_work_adhesion = -1;
   // Time step and stop rule.
-  double dt = 0;                  // (s); 0: dt_rayleigh x Rayleigh time of the simulated E
-  double dt_rayleigh = 0.1;       // dt as a fraction of the Rayleigh time
+  double dt = 0;                  // (s); 0: dt_rayleigh x Rayleigh time, or the rule
+  double dt_rayleigh = 0;         // dt as a fraction of the Rayleigh time; 0: the time-step
+                                  // rule (choose_time_step, src/dem/README.md "Time step")
   double rest_speed = 1e-3;       // at rest: max |v| and max |omega| r below this x U0
   double rest_energy = 1e-6;      // and mean kinetic energy below this x (1/2) m U0^2
   std::int64_t check_every = 1000;  // steps between stop-rule checks
@@ -110,6 +111,8 @@ struct Derived {
   double rayleigh_time = 0;   // t_R of the simulated E (s)
   double hertz_time = 0;      // Hertz contact time of a head-on impact at the landing speed (s)
   double dt = 0;              // (s)
+  std::string dt_rule;        // where dt came from: "impacts" (the rule), "--dt", "--dt-rayleigh"
+  double dt_error = 0;        // the rule's largest collision difference at dt
   double interval = 0;        // injection interval (s)
   double box_side = 0, height = 0;  // L, H (m)
   double landing_speed = 0;   // impact speed after a fall of H: sqrt(U0^2 + 2 g H) (m/s)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/format.h"
@@ -110,6 +111,58 @@ ImpactOutcome simulate_impact(const ImpactSetup& s) {
     out.spin = e.angular_velocities()[1][2] * r / s.speed;
   }
   return out;
+}
+
+double outcome_difference(const ImpactOutcome& a, const ImpactOutcome& b) {
+  if (a.captured != b.captured) return INFINITY;
+  return std::max({std::fabs(a.normal_restitution - b.normal_restitution),
+                   std::fabs(a.tangential_ratio - b.tangential_ratio), std::fabs(a.spin - b.spin)});
+}
+
+TimeStepError::TimeStepError(const ImpactSetup& material, double u0) {
+  if (!(u0 > 0)) throw InputError("time-step error: U0 must be > 0");
+  // A dense speed set and, below, a band of steps: the error jumps with where the
+  // snap-off of the JKR neck falls between two steps, so a sparse set or a single step
+  // can land on a lucky phase and miss the worst case.
+  for (double a : kImpactAnglesDeg)
+    for (int k = 0; k <= kTimeStepSpeeds; ++k) {
+      ImpactSetup s = material;
+      s.speed = kImpactSpeedsU0[0] * std::pow(100.0, static_cast<double>(k) / kTimeStepSpeeds) * u0;
+      s.angle = a * std::numbers::pi / 180;
+      s.dt = 0;
+      set_.push_back(s);
+      converged_.push_back(simulate_impact(s));
+    }
+}
+
+double TimeStepError::operator()(double dt) const {
+  if (!(dt > 0)) throw InputError("time-step error: the step must be > 0");
+  double err = 0;
+  for (double b : kTimeStepBand)
+    for (std::size_t k = 0; k < set_.size(); ++k) {
+      ImpactSetup s = set_[k];
+      s.dt = b * dt;
+      err = std::max(err, outcome_difference(simulate_impact(s), converged_[k]));
+    }
+  return err;
+}
+
+TimeStepChoice choose_time_step(const ImpactSetup& material, double u0, double rayleigh_time,
+                                double dt_max, double tolerance) {
+  if (!(rayleigh_time > 0) || !(dt_max > 0) || !(tolerance > 0))
+    throw InputError("time-step rule: t_R, the largest step and the tolerance must be > 0");
+  const TimeStepError error(material, u0);
+  TimeStepChoice c;
+  double last = INFINITY;
+  for (double frac : kTimeStepLadder) {
+    const double dt = std::min(frac * rayleigh_time, dt_max);
+    if (dt >= last) continue;  // capped to a step already tried
+    last = dt;
+    const double err = error(dt);
+    c = {dt, dt / rayleigh_time, err, err <= tolerance, c.tried + 1};
+    if (c.met) break;
+  }
+  return c;
 }
 
 }  // namespace pack::dem

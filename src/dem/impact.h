@@ -3,6 +3,8 @@
 // (src/dem/README.md, "Reduced stiffness"). A run at stiffness reduction f is compared
 // with the same impact at f = 1 (the real material).
 #pragma once
+#include <vector>
+
 #include "dem/contact_model.h"
 
 namespace pack::dem {
@@ -54,5 +56,47 @@ struct ImpactOutcome {
 /// contact, for at most 102 reference times after the first touch. Throws InputError for
 /// out-of-range setups.
 ImpactOutcome simulate_impact(const ImpactSetup& s);
+
+/// Difference of two outcomes of the same impact: the largest |difference| of normal
+/// restitution, tangential ratio and spin; +infinity when one captures and the other
+/// rebounds.
+double outcome_difference(const ImpactOutcome& a, const ImpactOutcome& b);
+
+/// The impact set every collision check here uses: speeds in units of U0, angles (deg)
+/// between the velocity and the line of centres.
+inline constexpr double kImpactSpeedsU0[] = {0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.4, 2.0, 3.0, 5.0};
+inline constexpr double kImpactAnglesDeg[] = {0, 30, 60};
+
+/// The error of a time step on collisions of one material and law (src/dem/README.md,
+/// "Time step"): the largest outcome_difference from the converged collision (dt = 0 in
+/// simulate_impact), over angles kImpactAnglesDeg, kTimeStepSpeeds + 1 speeds from 0.05
+/// to 5 U0 (geometric) and the band of steps kTimeStepBand x dt. The converged collisions
+/// are simulated once, at construction.
+inline constexpr int kTimeStepSpeeds = 20;
+inline constexpr double kTimeStepBand[] = {1.0, 0.95, 0.9};
+class TimeStepError {
+ public:
+  TimeStepError(const ImpactSetup& material, double u0);
+  double operator()(double dt) const;
+
+ private:
+  std::vector<ImpactSetup> set_;
+  std::vector<ImpactOutcome> converged_;
+};
+
+/// The time-step rule: of the ladder kTimeStepLadder (fractions of the Rayleigh time t_R),
+/// each capped at `dt_max`, the largest step whose TimeStepError is at most `tolerance`
+/// (a capture changed counts as infinite). If none is, the smallest, with met = false.
+inline constexpr double kTimeStepLadder[] = {0.15, 0.125, 0.1, 0.075, 0.05};
+inline constexpr double kTimeStepTolerance = 0.015;
+struct TimeStepChoice {
+  double dt = 0;         // (s)
+  double fraction = 0;   // dt / t_R
+  double error = 0;      // TimeStepError at dt
+  bool met = false;      // error <= tolerance
+  int tried = 0;         // ladder steps evaluated
+};
+TimeStepChoice choose_time_step(const ImpactSetup& material, double u0, double rayleigh_time,
+                                double dt_max, double tolerance = kTimeStepTolerance);
 
 }  // namespace pack::dem

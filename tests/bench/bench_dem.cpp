@@ -295,13 +295,12 @@ void impact_rows(double max_speed_u0, const std::vector<double>& angles, std::si
                  const std::function<void(ImpactSetup&)>& reference,
                  const std::function<void(ImpactSetup&, std::size_t)>& vary) {
   const double u0 = DemConfig{}.u0;
-  const std::vector<double> speeds = {0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.4, 2.0, 3.0, 5.0};
   for (double w : {0.005, 0.03})
     for (double mu : {0.01, 0.3, 10.0})
       for (double ang : angles) {
         std::vector<double> dev(columns, 0);
         std::vector<int> mismatch(columns, 0);
-        for (double vu : speeds) {
+        for (double vu : pack::dem::kImpactSpeedsU0) {
           if (vu > max_speed_u0 + 1e-12) continue;
           ImpactSetup s;
           s.work_adhesion = w;
@@ -312,13 +311,12 @@ void impact_rows(double max_speed_u0, const std::vector<double>& angles, std::si
           const ImpactOutcome ref = simulate_impact(s);
           for (std::size_t q = 0; q < columns; ++q) {
             vary(s, q);
-            const ImpactOutcome o = simulate_impact(s);
-            if (o.captured != ref.captured) {
+            const double diff = pack::dem::outcome_difference(simulate_impact(s), ref);
+            if (std::isinf(diff)) {
               ++mismatch[q];
               continue;
             }
-            dev[q] = std::max({dev[q], std::fabs(o.normal_restitution - ref.normal_restitution),
-                               std::fabs(o.tangential_ratio - ref.tangential_ratio), std::fabs(o.spin - ref.spin)});
+            dev[q] = std::max(dev[q], diff);
           }
         }
         std::printf("| %g (%g mJ/m^2) | %g | %g |", w / 625e-6, w * 1e3, mu, ang);
@@ -370,6 +368,44 @@ void bench_impacts_dt(double max_speed_u0, const std::vector<double>& fractions)
               [&](ImpactSetup& s, std::size_t q) { s.dt = fractions[q] * d.rayleigh_time; });
 }
 
+// The time-step rule (src/dem/README.md, "Time step") over the campaign's Ad and three
+// frictions: the step it takes, its error, and the error of every ladder step (the band of
+// steps and the dense speed set of TimeStepError), with the packing's cost relative to the
+// fixed 0.1 t_R used before.
+void bench_time_step_rule() {
+  std::printf("\n## The time-step rule: error of each step on this material's collisions "
+              "(largest difference of restitution, tangential ratio, spin from the converged "
+              "collision over 21 speeds 0.05-5 U0, angles 0/30/60 deg, steps 0.9-1 x dt), the "
+              "step taken (<= t_c/30, error <= %g) and the steps a packing needs relative to 0.1 t_R\n",
+              pack::dem::kTimeStepTolerance);
+  std::printf("| Ad | mu_f | r_p (um) |");
+  for (double f : pack::dem::kTimeStepLadder) std::printf(" %g t_R |", f);
+  std::printf(" rule: dt / t_R | t_c / dt | error | steps vs 0.1 t_R |\n|---|---|---|");
+  for (std::size_t k = 0; k < std::size(pack::dem::kTimeStepLadder); ++k) std::printf("---|");
+  std::printf("---|---|---|---|\n");
+  for (double ad : {0.05, 0.96, 2.4, 8.0, 16.0, 48.0})
+    for (double mu : {0.01, 0.3, 10.0}) {
+      DemConfig c;
+      c.ad = ad;
+      c.mu_f = mu;
+      const Derived d = derive(c);
+      ImpactSetup m;
+      m.radius = d.r_p;
+      m.youngs_modulus = c.youngs_modulus;
+      m.work_adhesion = d.work_adhesion;
+      m.restitution = c.restitution;
+      m.mu_f = mu;
+      m.theta_crit = c.theta_crit;
+      m.reduction.factor = d.stiffness_reduction;
+      const pack::dem::TimeStepError err(m, c.u0);
+      std::printf("| %g | %g | %.3g |", ad, mu, d.r_p * 1e6);
+      for (double f : pack::dem::kTimeStepLadder) std::printf(" %.4f |", err(f * d.rayleigh_time));
+      std::printf(" %.4f | %.1f | %.4f | %.2f |\n", d.dt / d.rayleigh_time, d.hertz_time / d.dt, d.dt_error,
+                  0.1 * d.rayleigh_time / d.dt);
+      std::fflush(stdout);
+    }
+}
+
 std::vector<double> parse_list(const std::string& s) {
   std::vector<double> v;
   std::stringstream ss(s);
@@ -391,6 +427,7 @@ int main(int argc, char** argv) {
       ("steps-large", po::value<std::int64_t>()->default_value(6000), "steps of the N = 1e4 throughput run")
       ("no-lammps", "skip the LAMMPS comparisons")
       ("impacts", po::value<double>()->implicit_value(5.0), "only the impact table, speeds up to this x U0")
+      ("time-step-rule", "the time-step rule's table over the campaign's Ad (dem-pack's default step)")
       ("impacts-dt", po::value<std::string>()->implicit_value("0.05,0.1,0.15,0.2,0.3"),
        "only the time-step impact table at these time steps (fractions of the Rayleigh time)")
       ("study", po::value<std::int64_t>(), "only the packing study with N spheres")
@@ -420,7 +457,7 @@ int main(int argc, char** argv) {
   }
   if (vm.count("help")) {
     std::cout << o << "\nExamples:\n  bench_dem --steps 100000 --steps-large 4000\n"
-              << "  bench_dem --impacts\n  bench_dem --impacts-dt 0.1,0.2\n  bench_dem --study 1000 --seeds 3 --ad 8 --mu-f 10 --factors 30,100,300,1000 --old-rule\n";
+              << "  bench_dem --impacts\n  bench_dem --impacts-dt 0.1,0.2\n  bench_dem --time-step-rule\n  bench_dem --study 1000 --seeds 3 --ad 8 --mu-f 10 --factors 30,100,300,1000 --old-rule\n";
     return 0;
   }
   const std::string root = (std::filesystem::temp_directory_path() / ("bench_dem_" + std::to_string(getpid()))).string();
@@ -428,6 +465,10 @@ int main(int argc, char** argv) {
   std::printf("# bench_dem (work directory %s)\n", root.c_str());
   if (vm.count("impacts")) {
     bench_impacts(vm["impacts"].as<double>());
+    return 0;
+  }
+  if (vm.count("time-step-rule")) {
+    bench_time_step_rule();
     return 0;
   }
   if (vm.count("impacts-dt")) {

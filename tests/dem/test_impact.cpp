@@ -208,3 +208,60 @@ TEST(ImpactTimeStep, ConvergesAndRefusesAStepAboveHalfTheContact) {
   s.dt = 100 * tc;
   EXPECT_THROW(simulate_impact(s), pack::InputError);
 }
+
+// The time-step rule (src/dem/README.md, "Time step"): the error of a step on the
+// collisions of one material, and the largest ladder step within the tolerance.
+namespace {
+using pack::dem::choose_time_step;
+using pack::dem::TimeStepChoice;
+using pack::dem::TimeStepError;
+
+// Silica at r_p = 1 um and f = 100, as dem-pack runs every Ad >= 0.16.
+ImpactSetup silica(double w, double mu) {
+  ImpactSetup s;
+  s.work_adhesion = w;
+  s.mu_f = mu;
+  s.reduction.factor = 100;
+  return s;
+}
+constexpr double kRayleigh = 1.0042764718994103e-08;  // t_R of silica at f = 100, r_p = 1 um
+}  // namespace
+
+TEST(TimeStepRule, ErrorShrinksWithTheStep) {
+  // The strongest adhesion of the paper's range (Ad 48): at 0.15 t_R the snap-off of the
+  // neck is resolved by whole steps (error ~0.03), at 0.05 t_R it is below 0.01.
+  const TimeStepError err(silica(0.03, 10), kU0);
+  const double coarse = err(0.15 * kRayleigh), fine = err(0.05 * kRayleigh);
+  EXPECT_GT(coarse, 0.02);
+  EXPECT_LT(fine, 0.01);
+  EXPECT_GT(fine, 0);  // a different step is a different integration
+}
+
+TEST(TimeStepRule, TakesTheLargestLadderStepWithinTheTolerance) {
+  for (double w : {0.03, 0.005, 0.0006}) {
+    const ImpactSetup m = silica(w, 0.3);
+    const double cap = 1.46e-9;  // t_c/30 of this material at the landing speed
+    const TimeStepChoice c = choose_time_step(m, kU0, kRayleigh, cap);
+    ASSERT_TRUE(c.met) << w;
+    EXPECT_LE(c.error, pack::dem::kTimeStepTolerance) << w;
+    EXPECT_LE(c.dt, cap) << w;
+    // Every larger step of the ladder (capped) was refused: its error exceeds the tolerance.
+    const TimeStepError err(m, kU0);
+    EXPECT_NEAR(err(c.dt), c.error, 1e-15) << w;
+    for (double f : pack::dem::kTimeStepLadder) {
+      const double dt = std::min(f * kRayleigh, cap);
+      if (dt > c.dt * (1 + 1e-12)) EXPECT_GT(err(dt), pack::dem::kTimeStepTolerance) << w << " " << f;
+    }
+  }
+  // Weak adhesion (w = 0.6 mJ/m^2, Ad ~1) is resolved at the cap itself, t_c/30.
+  EXPECT_DOUBLE_EQ(choose_time_step(silica(0.0006, 0.3), kU0, kRayleigh, 1.46e-9).dt, 1.46e-9);
+}
+
+TEST(TimeStepRule, AnUnreachableToleranceTakesTheSmallestStepAndSaysSo) {
+  const TimeStepChoice c = choose_time_step(silica(0.03, 0.3), kU0, kRayleigh, 1.46e-9, 1e-9);
+  EXPECT_FALSE(c.met);
+  EXPECT_DOUBLE_EQ(c.dt, 0.05 * kRayleigh);
+  EXPECT_EQ(c.tried, 5);
+  EXPECT_THROW(choose_time_step(silica(0.03, 0.3), kU0, kRayleigh, 0.0), pack::InputError);
+  EXPECT_THROW(TimeStepError(silica(0.03, 0.3), kU0)(-1e-9), pack::InputError);
+}

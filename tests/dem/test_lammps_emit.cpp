@@ -45,6 +45,7 @@ DemConfig adhesive_scene() {
   c.n = 3;
   c.ad = 8.0;  // r_p = 1 um, w = 5 mJ/m^2 by the Ad rule
   c.mu_f = 0.1;
+  c.dt_rayleigh = 0.1;  // the step the scenes' step counts were sized for (not the rule's)
   return c;
 }
 
@@ -55,6 +56,7 @@ DemConfig hertz_scene() {
   c.rolling = "none";
   c.r_p = 1e-6;
   c.mu_f = 0.1;
+  c.dt_rayleigh = 0.1;
   return c;
 }
 

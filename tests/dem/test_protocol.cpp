@@ -20,6 +20,7 @@
 #include "dem/contact_kernels.h"
 #include "dem/deposition.h"
 #include "dem/equilibrium.h"
+#include "dem/impact.h"
 
 namespace k = pack::dem::kernel;
 using namespace pack::dem;
@@ -44,6 +45,7 @@ DemConfig small(int n) {
   c.ad = 8.0;  // r_p = 1 um, w = 5 mJ/m^2 by the Ad rule
   c.mu_f = 0.3;
   c.stiffness_reduction = 1000;  // softer than the default: these tests check the protocol, fast
+  c.dt_rayleigh = 0.1;  // the step their scenes and step limits were sized for (not the rule's)
   return c;
 }
 }  // namespace
@@ -158,6 +160,50 @@ TEST(Config, ReducedStiffnessScalesModulusAdhesionAndGravity) {
   // A negative resting age is refused before any engine exists.
   pack::dem::StiffnessReduction r{100, true, -1e-9};
   EXPECT_THROW(r.validate(), pack::InputError);
+}
+
+TEST(Config, TheTimeStepComesFromTheRuleUnlessGiven) {
+  // Default: the time-step rule on this run's material and law, capped at t_c/30 and
+  // omega dt = 0.2, recorded in the metadata.
+  for (double ad : {0.96, 48.0}) {
+    DemConfig c;
+    c.ad = ad;
+    const Derived d = derive(c);
+    EXPECT_EQ(d.dt_rule, "impacts");
+    EXPECT_LE(d.dt, d.hertz_time / 30 * (1 + 1e-12));
+    EXPECT_LE(d.stiffest_omega_dt, 0.2);
+    EXPECT_LE(d.dt_error, kTimeStepTolerance);
+    EXPECT_GT(d.dt_error, 0);
+    const auto m = run_metadata(c, d);
+    EXPECT_EQ(m.at("dt_rule"), "impacts");
+    EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
+  }
+  // Weak adhesion takes the cap; the stronger adhesion of Ad 48 a smaller step.
+  DemConfig weak, strong;
+  weak.ad = 0.96;
+  strong.ad = 48;
+  const Derived dw = derive(weak), ds = derive(strong);
+  EXPECT_NEAR(dw.dt, dw.hertz_time / 30, 1e-12 * dw.dt);
+  EXPECT_LT(ds.dt, 0.95 * ds.hertz_time / 30);
+  // Given steps are taken as given.
+  DemConfig c;
+  c.ad = 8;
+  c.dt_rayleigh = 0.1;
+  Derived d = derive(c);
+  EXPECT_DOUBLE_EQ(d.dt, 0.1 * d.rayleigh_time);
+  EXPECT_EQ(d.dt_rule, "--dt-rayleigh");
+  EXPECT_EQ(run_metadata(c, d).count("dt_error"), 0u);
+  c.dt = 1e-9;
+  d = derive(c);
+  EXPECT_DOUBLE_EQ(d.dt, 1e-9);
+  EXPECT_EQ(d.dt_rule, "--dt");
+  // A law the rule does not model keeps the fixed 0.1 t_R.
+  DemConfig other;
+  other.ad = 8;
+  other.scaling = "none";
+  d = derive(other);
+  EXPECT_DOUBLE_EQ(d.dt, 0.1 * d.rayleigh_time);
+  EXPECT_NE(d.dt_rule.find("0.1 t_R"), std::string::npos);
 }
 
 TEST(Config, TooLargeTimeStepIsRefusedBeforeTheRun) {

@@ -5,7 +5,9 @@ ad: [0.05, 0.96, 2.4, 8, 16, 48]       # the paper names 0.96, 8, 48; 0.05 stand
 mu-f: [1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2, 0.1, 1, 10]
 seed: [1, 2, 3]
 n: 1000
-dem-pack: {}                 # extra dem-pack options, key = option name without dashes
+dem-pack:                    # extra dem-pack options, key = option name without dashes
+  dt-rayleigh: 0.1           # the fixed step the campaign began with (dem-pack's default is now
+                             # the time-step rule; one step for all 126 packings)
 checkpoint-every: 500000     # steps between checkpoints (a killed packing loses at most this)
 bulk: 4                      # voro-analyze --bulk: mean radii excluded at the floor and the top
 results: sample_data/campaign   # committed: tables, summaries, fits, figures, REPORT.md

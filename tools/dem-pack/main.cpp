@@ -45,9 +45,16 @@ void print_summary(const DemConfig& c, const Derived& d, bool verbose) {
     std::fprintf(stderr, "dem-pack: contacts older than %g s (twice the collision time) resist "
                  "as the real material (sliding, rolling, twisting), g = %g m/s^2\n",
                  d.resting_age, d.gravity_sim);
-  std::fprintf(stderr, "dem-pack: dt = %g s (t_R = %g s, Hertz t_c = %g s = %.1f dt, "
-               "omega dt = %.3g), injection every %g s, stall time %g s\n", d.dt, d.rayleigh_time,
-               d.hertz_time, d.hertz_time / d.dt, d.stiffest_omega_dt, d.interval, d.stall_time);
+  std::fprintf(stderr, "dem-pack: dt = %g s = %.4g t_R (t_R = %g s, Hertz t_c = %g s = %.1f dt, "
+               "omega dt = %.3g), injection every %g s, stall time %g s\n", d.dt,
+               d.dt / d.rayleigh_time, d.rayleigh_time, d.hertz_time, d.hertz_time / d.dt,
+               d.stiffest_omega_dt, d.interval, d.stall_time);
+  if (d.dt_rule == "impacts")
+    std::fprintf(stderr, "dem-pack: time-step rule: collisions at this dt differ from converged "
+                 "ones by at most %.3g (restitution, tangential ratio, spin; src/dem/README.md)\n",
+                 d.dt_error);
+  else
+    std::fprintf(stderr, "dem-pack: time step from %s\n", d.dt_rule.c_str());
   for (const auto& n : d.notes) std::fprintf(stderr, "dem-pack: %s\n", n.c_str());
   for (const auto& w : d.warnings) std::fprintf(stderr, "dem-pack: warning: %s\n", w.c_str());
   if (verbose)

@@ -94,12 +94,14 @@ inline double jkr_contact_radius(double delta, double a0, double delta_c) noexce
   return a0 * s * s;
 }
 
-/// s = sqrt(a/a0) by Newton's method on f(s) = s^4 - (2/3) s - d/2 (see jkr_root),
-/// warm-started from the root of a previous step, `s_guess`. f is convex and increasing
-/// for s above the pull-off value, so from any start there Newton overshoots at most once
-/// and then converges monotonically. Falls back to the closed form if the guess is
-/// unusable or 20 iterations do not converge. `iterations` receives the count (-1: the
-/// closed form).
+/// s = sqrt(a/a0) by Halley's method (Newton's with the curvature: cubic convergence) on
+/// f(s) = s^4 - (2/3) s - d/2 (see jkr_root), warm-started from the root of a previous
+/// step, `s_guess`. Between two time steps s changes by ~1e-5 or less, so one step usually
+/// reaches round-off where Newton needed two (one division each: the contact law's most
+/// expensive line). Above the pull-off value f is increasing and convex; where the curvature
+/// term would more than double the Newton step the Newton step is taken. Falls back to the
+/// closed form if the guess is unusable, the iterate enters the unstable branch or 20
+/// iterations do not converge. `iterations` receives the count (-1: the closed form).
 inline double jkr_root_newton(double delta, double delta_c, double s_guess,
                               int* iterations = nullptr) noexcept {
   const double d = delta / (kCbrt6 * delta_c);
@@ -108,18 +110,21 @@ inline double jkr_root_newton(double delta, double delta_c, double s_guess,
   double prev = INFINITY;
   if (s > kJkrPulloffS * 1.001 && d > -1.0 / kCbrt6) {
     for (; it < 20; ++it) {
-      const double s3 = s * s * s;
-      const double step = (s3 * s - 2.0 / 3.0 * s - 0.5 * d) / (4 * s3 - 2.0 / 3.0);
+      const double s2 = s * s, s3 = s2 * s;
+      const double f = s3 * s - 2.0 / 3.0 * s - 0.5 * d;
+      const double fp = 4 * s3 - 2.0 / 3.0;
+      const double fpp = 12 * s2;
+      const double den = 2 * fp * fp - f * fpp;
+      const double step = den > fp * fp ? 2 * f * fp / den : f / fp;
       s -= step;
       if (s <= kJkrPulloffS) break;  // overshoot into the unstable branch: fall back
       // Stop at 1e-15 relative, or when the steps stop shrinking: then they are round-off
       // of f (near pull-off f' is small and amplifies it), and s is as good as it gets.
+      // Cubic convergence: after a step of relative size 1e-5 the error is ~ C 1e-15 with
+      // C = O(1) away from pull-off (f' > 0.1), so stop there; next to pull-off keep
+      // iterating to the round-off floor.
       const double as = std::fabs(step);
-      // Quadratic convergence: after a step of relative size 1e-8 the error is ~ C 1e-16
-      // with C = f''/(2 f') = O(1) away from pull-off (f' > 0.1), so stop one iteration
-      // early there; next to pull-off keep iterating to the round-off floor.
-      const double fp = 4 * s * s * s - 2.0 / 3.0;
-      if (as <= 1e-15 * s || (as <= 1e-8 * s && fp > 0.1) || (it > 1 && as >= prev)) {
+      if (as <= 1e-15 * s || (as <= 1e-5 * s && fp > 0.1) || (it > 1 && as >= prev)) {
         if (iterations) *iterations = it + 1;
         return s;
       }
@@ -296,10 +301,14 @@ inline bool spring_dashpot_slider(V& spring, const V& rate, double k, double eta
   double mag;
   if constexpr (std::is_same_v<V, double>) {
     mag = std::fabs(force);
+    if (mag <= limit) return false;
   } else {
-    mag = force.norm();
+    // Most contacts are below their limit: compare squares and take the root only when
+    // capping (the root's latency was the law's slowest line).
+    const double mag2 = force.squaredNorm();
+    if (limit >= 0 && mag2 <= limit * limit) return false;
+    mag = std::sqrt(mag2);
   }
-  if (mag <= limit) return false;
   force *= limit / mag;
   spring = -(force + eta * rate) / k;
   // Keep the spring no longer than the cap alone needs: a large dashpot term must not

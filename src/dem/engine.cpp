@@ -381,6 +381,8 @@ void Engine::form_contact(PairState& st, double ri, double rj, double inv_mi, do
     st.f_c = k::jkr_pulloff_force(st.r_eff, c.work_adhesion);
     st.a0 = k::jkr_zero_load_radius(st.r_eff, c.work_adhesion, c.e_eff);
     st.delta_c = k::jkr_pulloff_distance(st.a0, st.r_eff);
+    if (c.damping)
+      st.eta_jkr = k::damping_coefficient(c.damping_alpha, st.m_eff, k::normal_stiffness(c.e_eff, st.a0));
   }
   st.xi_crit = c.xi_crit_rolling > 0 ? c.xi_crit_rolling : c.theta_crit_rolling * st.r_eff;
 }
@@ -422,8 +424,8 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
       st = PairState{};
       return false;
     }
-    s = st.a > 0 ? k::jkr_root_newton(in.delta, st.delta_c, std::sqrt(st.a / st.a0))
-                 : k::jkr_root(in.delta, st.delta_c);
+    s = st.s > 0 ? k::jkr_root_newton(in.delta, st.delta_c, st.s) : k::jkr_root(in.delta, st.delta_c);
+    st.s = s;
     a = st.a0 * s * s;
     f_ne = k::jkr_force_from_root(s, st.f_c);
     if (in.delta < 0) flags |= kContactAdhesiveTail;
@@ -438,7 +440,9 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
   st.a = a;
   const double v_n = in.v_rel.dot(in.n);  // d(delta)/dt
   double eta = 0;
-  if constexpr (kDamp) eta = k::damping_coefficient(c.damping_alpha, st.m_eff, k::normal_stiffness(c.e_eff, a));
+  // JKR: eta = alpha sqrt(m_eff 2 E* a0 s^2) = eta_jkr s, no root on the step's chain.
+  if constexpr (kDamp)
+    eta = kAdh ? st.eta_jkr * s : k::damping_coefficient(c.damping_alpha, st.m_eff, k::normal_stiffness(c.e_eff, a));
   const double f_n = f_ne + eta * v_n;  // repulsive positive
   force_i = -f_n * in.n;
   torque_i.setZero();
@@ -876,7 +880,8 @@ std::vector<Contact> Engine::contacts() const {
 
 // ---------------------------------------------------------------- checkpoints
 namespace {
-constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '5'};  // 5: contact age
+// The last byte is the format: 5 added the contact age, 6 the JKR root and dashpot.
+constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '6'};
 template <class T>
 void put(std::ostream& o, const T& v) {
   o.write(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -927,6 +932,9 @@ void Engine::save(std::ostream& o) const {
 void Engine::load(std::istream& in, const std::string& where) {
   char magic[8];
   in.read(magic, 8);
+  if (in && std::memcmp(magic, kMagic, 7) == 0 && magic[7] != kMagic[7])
+    throw InputError(where + ": checkpoint of another dem-pack version (format " + std::string(1, magic[7]) +
+                     ", this one reads " + std::string(1, kMagic[7]) + "): resume it with the dem-pack that wrote it");
   if (!in || std::memcmp(magic, kMagic, 8) != 0)
     throw InputError(where + ": not a dem-pack checkpoint (bad magic)");
   double dt, bx, by;

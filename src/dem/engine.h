@@ -35,7 +35,10 @@ struct PairState {
   Vec3 xi_sliding = Vec3::Zero();  // tangential spring displacement (m)
   Vec3 xi_rolling = Vec3::Zero();  // rolling displacement (m)
   double phi_twist = 0;            // twisting angle (rad)
-  double a = 0;                    // contact radius of the last step (m), warm start
+  double a = 0;                    // contact radius of the last step (m)
+  double s = 0;                    // JKR root sqrt(a/a0) of the last step, the warm start
+  double eta_jkr = 0;              // JKR normal dashpot over s: alpha sqrt(2 E* a0 m_eff)
+                                   // (k_N = 2 E* a0 s^2), cached at formation (kg/s)
   double r_eff = 0, m_eff = 0;     // cached at formation: R (m), m_eff (kg)
   double a0 = 0, f_c = 0, delta_c = 0;  // cached JKR a0 (m), F_C (N), delta_C (m)
   double xi_crit = 0;              // critical rolling displacement of this pair (m)

@@ -120,6 +120,7 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, co
   // caller's duty; the pair loop forms any contact at the next force evaluation), so its
   // first half kick is gravity alone.
   if (forces_valid_) f_.back() = m_.back() * s_.gravity;
+  if (n_frozen_ > 0) update_live();
   return x_.size() - 1;
 }
 
@@ -324,6 +325,7 @@ void Engine::finish_rebuild() {
   x_ref_ = x_;
   rebuild_pending_ = false;
   split_pair_rows();
+  update_live();
 }
 
 void Engine::team_block(std::size_t& i0, std::size_t& i1) const {
@@ -337,11 +339,32 @@ void Engine::team_block(std::size_t& i0, std::size_t& i1) const {
   }
 }
 
-void Engine::particle_block(std::size_t& i0, std::size_t& i1) const {
-  const std::size_t n = x_.size(), nt = static_cast<std::size_t>(team_size()),
-                    t = static_cast<std::size_t>(team_rank());
-  i0 = n * t / nt;
-  i1 = n * (t + 1) / nt;
+void Engine::particle_block(std::size_t& i0, std::size_t& i1) const { equal_block(x_.size(), i0, i1); }
+
+void Engine::equal_block(std::size_t n, std::size_t& k0, std::size_t& k1) const {
+  const std::size_t nt = static_cast<std::size_t>(team_size()), t = static_cast<std::size_t>(team_rank());
+  k0 = n * t / nt;
+  k1 = n * (t + 1) / nt;
+}
+
+void Engine::update_live() {
+  live_.clear();
+  live_rows_.clear();
+  if (n_frozen_ == 0) return;
+  const std::size_t n = x_.size(), rows = row_start_.empty() ? 0 : row_start_.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!frozen_[i]) {
+      live_.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      // Not integrated: no force sum (as the sums left it before they skipped it).
+      f_[i].setZero();
+      t_[i].setZero();
+    }
+    bool live = !frozen_[i];
+    for (std::uint32_t e = i < rows ? row_start_[i] : 0; !live && i < rows && e < row_start_[i + 1]; ++e)
+      live = !frozen_[nbr_[e]];
+    if (live && i < rows) live_rows_.push_back(static_cast<std::uint32_t>(i));
+  }
 }
 
 void Engine::split_pair_rows() {
@@ -548,7 +571,13 @@ void Engine::pair_loop(bool team) {
         continue;
     }
   };
-  for (std::size_t i = i0; i < i1; ++i) row(i);
+  if (n_frozen_ > 0) {  // the rows that hold a particle not frozen, in equal shares
+    std::size_t k0 = 0, k1 = live_rows_.size();
+    if (team) equal_block(live_rows_.size(), k0, k1);
+    for (std::size_t k = k0; k < k1; ++k) row(live_rows_[k]);
+  } else {
+    for (std::size_t i = i0; i < i1; ++i) row(i);
+  }
   if (team && !s_.floor) {
 #pragma omp barrier
   }
@@ -581,7 +610,13 @@ void Engine::wall_loop(bool team) {
     contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pw_, dt, st, o.force, o.torque_i,
                                                     o.torque_j);
   };
-  for (std::size_t i = i0; i < i1; ++i) contact(i);
+  if (n_frozen_ > 0) {
+    std::size_t k0 = 0, k1 = live_.size();
+    if (team) equal_block(live_.size(), k0, k1);
+    for (std::size_t k = k0; k < k1; ++k) contact(live_[k]);
+  } else {
+    for (std::size_t i = i0; i < i1; ++i) contact(i);
+  }
   if (team) {
 #pragma omp barrier
   }
@@ -645,7 +680,7 @@ void Engine::forces_in_team(bool team, double kick) {
     dispatch(pw_, [&]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(team); });
   // No barrier after the sums: the next drift of particle i (same thread, static
   // schedule) reads only its own force.
-  for_particles_in_team(team, /*wait=*/false, [&](std::size_t i) {
+  for_live_in_team(team, [&](std::size_t i) {
     if (frozen_[i]) {  // not integrated: no sum needed
       f_[i].setZero();
       t_[i].setZero();
@@ -698,7 +733,7 @@ void Engine::run_steps(std::int64_t steps, bool team) {
   const double h = 0.5 * s_.dt;
   for (std::int64_t k = 0; k < steps; ++k) {
     bool far = false;
-    for_particles_in_team(team, /*wait=*/false, [&](std::size_t i) { far |= drift(i); });
+    for_live_in_team(team, [&](std::size_t i) { far |= drift(i); });
     moved_far_[tid] = far ? 1 : 0;
     if (team) {
 #pragma omp barrier
@@ -771,6 +806,7 @@ std::size_t Engine::update_frozen(double depth, double displacement) {
       w_[i].setZero();
     }
   }
+  update_live();
   return n_frozen_;
 }
 
@@ -780,6 +816,7 @@ std::size_t Engine::freeze(const std::vector<std::uint8_t>& mask) {
       frozen_[i] = 1;
       ++n_frozen_;
     }
+  update_live();
   return n_frozen_;
 }
 
@@ -787,6 +824,7 @@ void Engine::wake_all() {
   if (n_frozen_ == 0) return;
   std::fill(frozen_.begin(), frozen_.end(), 0);
   n_frozen_ = 0;
+  update_live();
   // Sums from the stored pair outputs (a list not yet rebuilt means forces are recomputed
   // at the next step anyway).
   if (forces_valid_ && row_start_.size() == x_.size() + 1)
@@ -971,6 +1009,7 @@ void Engine::load(std::istream& in, const std::string& where) {
       frozen_.size() != n || (!row_start_.empty() && row_start_.size() != n + 1) ||
       state_.size() != nbr_.size())
     throw InputError(where + ": checkpoint corrupt (inconsistent array sizes)");
+  update_live();
 }
 
 }  // namespace pack::dem

@@ -209,6 +209,17 @@ class Engine {
       for_particles_in_team(false, true, body);
     }
   }
+  /// body(i) for the particles a step integrates: every particle, or live_ while some
+  /// are frozen; shared among the threads of the enclosing region if `team` (no barrier).
+  template <class F>
+  void for_live_in_team(bool team, F&& body) {
+    if (n_frozen_ == 0) return for_particles_in_team(team, /*wait=*/false, body);
+    std::size_t k0 = 0, k1 = live_.size();
+    if (team) equal_block(live_.size(), k0, k1);
+    for (std::size_t k = k0; k < k1; ++k) body(static_cast<std::size_t>(live_[k]));
+  }
+  /// The calling thread's equal share [k0, k1) of n items.
+  void equal_block(std::size_t n, std::size_t& k0, std::size_t& k1) const;
   /// body(i) for every particle, shared among the threads of the enclosing parallel
   /// region if `team` (with a barrier at the end if `wait`), else a plain loop.
   template <class F>
@@ -252,6 +263,11 @@ class Engine {
   std::vector<double> r_, m_, inv_m_, inv_i_;
   std::vector<std::uint8_t> frozen_;  // 1: frozen by update_frozen()
   std::size_t n_frozen_ = 0;
+  // While spheres are frozen the step visits only the others: live_ lists the particles
+  // not frozen, live_rows_ the rows holding one of them (i or a j of its row), both
+  // ascending. Rebuilt by update_live() at every freeze, wake, injection and rebuild.
+  std::vector<std::uint32_t> live_, live_rows_;
+  void update_live();
   std::vector<Vec3> x_check_;  // positions at the last update_frozen()
   // Neighbour list (CSR over i, entries j > i in increasing order).
   std::vector<std::uint32_t> row_start_, nbr_;

@@ -157,7 +157,7 @@ const std::vector<KeyRow>& rows() {
         [](DemConfig& c, double x, const std::string& w) { c.wall_mu_f = non_negative(x, w, "wall-mu-f"); });
     num("wall-w", "J/m^2", "as particles", "work of adhesion of the floor (real)",
         [](DemConfig& c, double x, const std::string& w) { c.wall_work_adhesion = non_negative(x, w, "wall-w"); });
-    num("dt", "s", "the time-step rule", "time step; overrides the rule (src/dem/README.md, \"Time step\")",
+    num("dt", "s", "the time-step rule", "time step; overrides the rule (src/dem/README.md, \"Defaults\")",
         [](DemConfig& c, double x, const std::string& w) { c.dt = positive(x, w, "dt"); });
     num("dt-rayleigh", "", "the time-step rule",
         "time step as a fraction of the Rayleigh time of the simulated E; the rule takes the "
@@ -442,7 +442,7 @@ Derived derive(const DemConfig& c) {
     d.dt_rule = "--dt-rayleigh";
   } else if (default_law_for_time_step_rule(c)) {
     // The largest step whose collisions of this material keep their converged outcome
-    // (src/dem/README.md, "Time step"), within the usual limits t_c/30 and omega dt 0.2.
+    // (src/dem/README.md, "Defaults"), within the usual limits t_c/30 and omega dt 0.2.
     ImpactSetup m;
     m.radius = r_min;
     m.density = c.rho_p;

@@ -57,7 +57,7 @@ struct DemConfig {
   // Time step and stop rule.
   double dt = 0;                  // (s); 0: dt_rayleigh x Rayleigh time, or the rule
   double dt_rayleigh = 0;         // dt as a fraction of the Rayleigh time; 0: the time-step
-                                  // rule (choose_time_step, src/dem/README.md "Time step")
+                                  // rule (choose_time_step, src/dem/README.md "Defaults")
   double rest_speed = 1e-3;       // at rest: max |v| and max |omega| r below this x U0
   double rest_energy = 1e-6;      // and mean kinetic energy below this x (1/2) m U0^2
   std::int64_t check_every = 1000;  // steps between stop-rule checks

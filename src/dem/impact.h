@@ -68,7 +68,7 @@ inline constexpr double kImpactSpeedsU0[] = {0.05, 0.1, 0.2, 0.4, 0.7, 1.0, 1.4,
 inline constexpr double kImpactAnglesDeg[] = {0, 30, 60};
 
 /// The error of a time step on collisions of one material and law (src/dem/README.md,
-/// "Time step"): the largest outcome_difference from the converged collision (dt = 0 in
+/// "Defaults", the time step): the largest outcome_difference from the converged collision (dt = 0 in
 /// simulate_impact), over angles kImpactAnglesDeg, kTimeStepSpeeds + 1 speeds from 0.05
 /// to 5 U0 (geometric) and the band of steps kTimeStepBand x dt. The converged collisions
 /// are simulated once, at construction.

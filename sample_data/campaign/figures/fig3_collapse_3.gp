@@ -11,8 +11,8 @@ set xlabel '{/Symbol w}_s Z^{/Symbol g}'
 set ylabel 'P_>({/Symbol w}_s)'
 set yrange [1e-3:1.2]
 plot 'collapse_3_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit, Ad=48', \
-     'collapse_3.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 6.365', \
-     'collapse_3.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 6.212', \
+     'collapse_3.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 6.35', \
+     'collapse_3.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 6.214', \
      'collapse_3.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 5.08', \
      'collapse_3.dat' index 3 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 4 title 'Z = 3.015', \
      'collapse_3.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 5 title 'Z = 2.723', \

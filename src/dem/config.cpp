@@ -343,6 +343,23 @@ void derive_material(const DemConfig& c, Derived& d, bool adhesive) {
 
 }  // namespace
 
+ImpactSetup time_step_material(const DemConfig& c, const Derived& d) {
+  const bool adhesive = c.normal == "jkr";
+  ImpactSetup m;
+  m.radius = d.r_p * (1 - c.r_p_spread);
+  m.density = c.rho_p;
+  m.youngs_modulus = c.youngs_modulus;
+  m.poisson = c.poisson;
+  m.work_adhesion = adhesive ? d.work_adhesion : 0.0;
+  m.restitution = c.damping == "none" ? 1.0 : c.restitution;
+  m.mu_f = c.sliding == "none" ? 0.0 : c.mu_f;
+  // The pair's xi_crit over its reduced radius (a sphere on a sphere: r/2).
+  m.theta_crit = c.rolling == "none" || !adhesive ? 0.0 : d.xi_crit_pair / (0.5 * d.r_p);
+  m.reduction.factor = d.stiffness_reduction;
+  m.reduction.scale_adhesion = adhesive && c.scaling != "none";
+  return m;
+}
+
 Derived derive(const DemConfig& c) {
   Derived d;
   const bool adhesive = c.normal == "jkr";
@@ -443,19 +460,7 @@ Derived derive(const DemConfig& c) {
   } else if (default_law_for_time_step_rule(c)) {
     // The largest step whose collisions of this material keep their converged outcome
     // (src/dem/README.md, "Defaults"), within the usual limits t_c/30 and omega dt 0.2.
-    ImpactSetup m;
-    m.radius = r_min;
-    m.density = c.rho_p;
-    m.youngs_modulus = c.youngs_modulus;
-    m.poisson = nu;
-    m.work_adhesion = adhesive ? d.work_adhesion : 0.0;
-    m.restitution = c.damping == "none" ? 1.0 : c.restitution;
-    m.mu_f = c.sliding == "none" ? 0.0 : c.mu_f;
-    // The pair's xi_crit over its reduced radius (a sphere on a sphere: r/2).
-    m.theta_crit = c.rolling == "none" || !adhesive ? 0.0 : d.xi_crit_pair / (0.5 * r_p);
-    m.reduction.factor = f;
-    m.reduction.scale_adhesion = scale_adhesion;
-    const TimeStepChoice t = cached_time_step(m, c.u0, d.rayleigh_time,
+    const TimeStepChoice t = cached_time_step(time_step_material(c, d), c.u0, d.rayleigh_time,
                                               std::min(d.hertz_time / 30, 0.2 / omega));
     d.dt = t.dt;
     d.dt_error = t.error;

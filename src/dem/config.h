@@ -12,6 +12,7 @@
 
 #include "dem/contact_model.h"
 #include "dem/engine.h"
+#include "dem/impact.h"
 
 namespace pack::dem {
 
@@ -131,6 +132,10 @@ struct Derived {
 /// for the stiffest spring; InputError for inconsistent or out-of-range inputs; warns
 /// for values outside the paper's ranges.
 Derived derive(const DemConfig& c);
+
+/// The sphere-on-sphere impact of this run's material and law that the time-step rule
+/// simulates (choose_time_step; src/dem/README.md, "Defaults").
+ImpactSetup time_step_material(const DemConfig& c, const Derived& d);
 
 /// The contact models (particle, floor) and real materials for the engine.
 struct ModelSet {

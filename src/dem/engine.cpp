@@ -590,8 +590,7 @@ void Engine::wall_loop(bool team) {
   // The floor contacts of the thread's pair block (split_pair_rows counts them).
   std::size_t i0 = 0, i1 = x_.size();
   if (team) team_block(i0, i1);
-  auto contact = [&](std::size_t i) {
-    if (frozen_[i]) return;
+  auto contact = [&](std::size_t i) {  // live spheres only (update_live)
     PairState& st = wall_state_[i];
     const double delta = r_[i] - x_[i][2];
     if (!st.active) {
@@ -680,12 +679,7 @@ void Engine::forces_in_team(bool team, double kick) {
     dispatch(pw_, [&]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(team); });
   // No barrier after the sums: the next drift of particle i (same thread, static
   // schedule) reads only its own force.
-  for_live_in_team(team, [&](std::size_t i) {
-    if (frozen_[i]) {  // not integrated: no sum needed
-      f_[i].setZero();
-      t_[i].setZero();
-      return;
-    }
+  for_live_in_team(team, [&](std::size_t i) {  // frozen spheres: no sum (update_live)
     accumulate(i);
     if (kick != 0) {
       v_[i] += kick * inv_m_[i] * f_[i];
@@ -706,8 +700,7 @@ void Engine::compute_forces(double kick) {
   forces_valid_ = true;
 }
 
-bool Engine::drift(std::size_t i) {
-  if (frozen_[i]) return false;
+bool Engine::drift(std::size_t i) {  // live spheres only (update_live)
   const double dt = s_.dt, h = 0.5 * dt;
   v_[i] += h * inv_m_[i] * f_[i];
   w_[i] += h * inv_i_[i] * t_[i];

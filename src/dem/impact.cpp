@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <vector>
 
@@ -127,7 +128,8 @@ TimeStepError::TimeStepError(const ImpactSetup& material, double u0) {
   for (double a : kImpactAnglesDeg)
     for (int k = 0; k <= kTimeStepSpeeds; ++k) {
       ImpactSetup s = material;
-      s.speed = kImpactSpeedsU0[0] * std::pow(100.0, static_cast<double>(k) / kTimeStepSpeeds) * u0;
+      const double lo = std::begin(kImpactSpeedsU0)[0], hi = std::end(kImpactSpeedsU0)[-1];
+      s.speed = lo * std::pow(hi / lo, static_cast<double>(k) / kTimeStepSpeeds) * u0;
       s.angle = a * std::numbers::pi / 180;
       s.dt = 0;
       set_.push_back(s);

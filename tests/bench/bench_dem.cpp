@@ -389,15 +389,7 @@ void bench_time_step_rule() {
       c.ad = ad;
       c.mu_f = mu;
       const Derived d = derive(c);
-      ImpactSetup m;
-      m.radius = d.r_p;
-      m.youngs_modulus = c.youngs_modulus;
-      m.work_adhesion = d.work_adhesion;
-      m.restitution = c.restitution;
-      m.mu_f = mu;
-      m.theta_crit = c.theta_crit;
-      m.reduction.factor = d.stiffness_reduction;
-      const pack::dem::TimeStepError err(m, c.u0);
+      const pack::dem::TimeStepError err(time_step_material(c, d), c.u0);
       std::printf("| %g | %g | %.3g |", ad, mu, d.r_p * 1e6);
       for (double f : pack::dem::kTimeStepLadder) std::printf(" %.4f |", err(f * d.rayleigh_time));
       std::printf(" %.4f | %.1f | %.4f | %.2f |\n", d.dt / d.rayleigh_time, d.hertz_time / d.dt, d.dt_error,

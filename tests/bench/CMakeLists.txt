@@ -15,7 +15,7 @@ add_executable(bench_fits bench_fits.cpp)
 target_link_libraries(bench_fits PRIVATE pack_fits Boost::program_options)
 # DEM benchmark (dem engineer): JKR inversion cost, LAMMPS JKR force curve, throughput vs lmp.
 add_executable(bench_dem bench_dem.cpp)
-target_link_libraries(bench_dem PRIVATE pack_dem pack_analysis pack_io Boost::program_options)
+target_link_libraries(bench_dem PRIVATE pack_dem pack_analysis pack_io Boost::program_options Threads::Threads)
 # dem-pack against LAMMPS on the same emitted scenes (Hertz pass/fail, JKR difference and
 # the early-release emulation), phi and Z by the voro-analyze pipeline on both.
 add_executable(bench_dem_lammps bench_dem_lammps.cpp)

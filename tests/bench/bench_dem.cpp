@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -29,6 +30,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "analysis/voro_analysis.h"
@@ -42,6 +44,10 @@
 #include "bench_dem_util.h"
 
 #include <boost/program_options.hpp>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace k = pack::dem::kernel;
 using namespace pack::dem;
@@ -129,9 +135,74 @@ DemConfig paper_scene(std::int64_t n, double side_radii) {
   return c;
 }
 
+// What two threads can gain on this machine, measured beside the table: the round trip of
+// one cache line between two threads (a deposition step moves the positions and pair
+// outputs at the blocks' boundary between the cores, and waits at two barriers) and an
+// empty barrier of two OpenMP threads. Bounded by a deadline: on a busy machine a
+// descheduled partner would stretch every round to a time slice.
+struct ParallelProbe {
+  double round_trip_ns = -1, barrier_us = -1;
+};
+ParallelProbe probe_two_cores() {
+  ParallelProbe p;
+  alignas(64) static std::atomic<std::int64_t> line{0};
+  alignas(64) static std::atomic<bool> stop{false};
+  line = 0;
+  stop = false;
+  constexpr std::int64_t kRounds = 200000;
+  std::thread partner([] {
+    for (std::int64_t i = 0; i < kRounds && !stop.load(std::memory_order_relaxed); ++i) {
+      while (line.load(std::memory_order_acquire) != 2 * i + 1)
+        if (stop.load(std::memory_order_relaxed)) return;
+      line.store(2 * i + 2, std::memory_order_release);
+    }
+  });
+  const auto t0 = std::chrono::steady_clock::now(), deadline = t0 + std::chrono::seconds(2);
+  std::int64_t done = 0;
+  for (std::int64_t i = 0; i < kRounds; ++i) {
+    line.store(2 * i + 1, std::memory_order_release);
+    bool late = false;
+    while (line.load(std::memory_order_acquire) != 2 * i + 2)
+      if ((i & 1023) == 0 && std::chrono::steady_clock::now() > deadline) {
+        late = true;
+        break;
+      }
+    if (late) break;
+    done = i + 1;
+  }
+  stop = true;
+  partner.join();
+  if (done == kRounds)
+    p.round_trip_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / done;
+#ifdef _OPENMP
+  double per = -1;
+#pragma omp parallel num_threads(2)
+  {
+    const auto a = std::chrono::steady_clock::now();
+    for (int i = 0; i < 20000; ++i) {
+#pragma omp barrier
+    }
+#pragma omp master
+    if (omp_get_num_threads() == 2)
+      per = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count() / 20000;
+  }
+  p.barrier_us = per;
+#endif
+  return p;
+}
+
 void bench_throughput(const std::string& root, std::int64_t steps, std::int64_t steps_large,
                       bool lammps) {
   std::printf("\n## 3. Throughput on the paper's scene (particle-steps per CPU-second)\n");
+  const ParallelProbe probe = probe_two_cores();
+  if (probe.round_trip_ns > 0)
+    std::printf("Two cores here: a cache line's round trip between two threads %.0f ns, an empty "
+                "barrier of two OpenMP threads %.2f us (two threads scaled 1.8x at ~100 ns and "
+                "1.3-1.4x at 300-450 ns; tools/dem-pack/README.md).\n",
+                probe.round_trip_ns, probe.barrier_us);
+  else
+    std::printf("Two cores here: the round-trip probe did not finish in 2 s (a busy machine: "
+                "the two-thread rows below measure the neighbours).\n");
   std::printf("Scene: r_p = 5 um, E = 5 MPa, nu = 0.3, Ad = 48, mu_f = 1, dt = 0.1 t_R, jkr + tsuji + "
               "mindlin + rolling sds + twisting marshall, injection every 2e-6 s.\n");
   std::printf("| N | code | threads | steps | particle-steps | CPU s | wall s | Mparticle-steps/CPU-s | ratio to LAMMPS |\n|---|---|---|---|---|---|---|---|---|\n");

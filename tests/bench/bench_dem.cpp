@@ -158,17 +158,14 @@ ParallelProbe probe_two_cores() {
     }
   });
   const auto t0 = std::chrono::steady_clock::now(), deadline = t0 + std::chrono::seconds(2);
+  // The clock is read every 4096 spins of any round, so a stalled round ends the probe
+  // within the deadline (not only the rounds a counter happens to check).
   std::int64_t done = 0;
-  for (std::int64_t i = 0; i < kRounds; ++i) {
-    line.store(2 * i + 1, std::memory_order_release);
-    bool late = false;
-    while (line.load(std::memory_order_acquire) != 2 * i + 2)
-      if ((i & 1023) == 0 && std::chrono::steady_clock::now() > deadline) {
-        late = true;
-        break;
-      }
-    if (late) break;
-    done = i + 1;
+  for (std::uint32_t spins = 0; done < kRounds; ++done) {
+    line.store(2 * done + 1, std::memory_order_release);
+    while (line.load(std::memory_order_acquire) != 2 * done + 2)
+      if ((++spins & 4095) == 0 && std::chrono::steady_clock::now() > deadline) break;
+    if (line.load(std::memory_order_acquire) != 2 * done + 2) break;
   }
   stop = true;
   partner.join();

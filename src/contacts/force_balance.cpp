@@ -125,7 +125,10 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
     // resist as the real material: the caps take F_C of the real w (metadata 'w') and the
     // twisting lever a f^(-1/5), while F_ne stays the simulated contact's
     // (src/dem/README.md, "Reduced stiffness"). Applies unless the caller passes w or E.
-    double res_fc_factor = 1, res_lever_factor = 1;
+    // A contact becomes resting between the ages resting_age and twice it (linear blend,
+    // kernel::resting_resistance_weight): with stored contact ages each contact gets its own
+    // blend, as the DEM applied it; without, every contact is taken as resting.
+    double res_fc_factor = 1, res_lever_factor = 1, res_age = 0;
     std::string res_text;
     {
       const auto age = s.meta_double("resting_age"), w_real = s.meta_double("w"),
@@ -134,8 +137,15 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
           f_red && *f_red >= 1 && w.value && *w.value > 0) {
         res_fc_factor = k::resting_force_factor(*f_red);
         res_lever_factor = k::resting_radius_factor(*f_red);
+        res_age = *age;
+        std::size_t young = 0;
+        if (s.has_contact_age)
+          for (const Contact& c : s.contacts) young += k::resting_resistance_weight(c.age, res_age) < 1;
         res_text = "; resting contacts resist with F_C of w = " + num(*w_real) +
-                   " J/m^2 (metadata 'w', resting_age " + num(*age) + " s) and the twisting lever a f^(-1/5)";
+                   " J/m^2 (metadata 'w', resting_age " + num(*age) + " s) and the twisting lever a f^(-1/5)" +
+                   (s.has_contact_age ? "; " + std::to_string(young) +
+                                            " contacts younger than 2 resting_age blend the two by their stored age"
+                                      : "; no contact ages stored: every contact taken as resting");
       }
     }
     auto check = [&](const Param& p, const char* name, const char* range, bool ok) {
@@ -258,7 +268,9 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
         ++fb.n_fne_snapshot;
       }
       std::uint32_t fl = ct.flags & kContactAdhesiveTail;
-      const double f_c_res = ld.f_c * res_fc_factor;
+      const double res_w = res_age > 0 && s.has_contact_age ? k::resting_resistance_weight(ct.age, res_age) : 1.0;
+      const double f_c_res = ld.f_c * (1 + (res_fc_factor - 1) * res_w);
+      const double lever = 1 + (res_lever_factor - 1) * res_w;
       const double f_s_crit = fb.sliding_known ? k::sliding_limit(mu.value.value_or(0), ld.f_ne, f_c_res) : 0;
       if (fb.sliding_known && at_limit(ct.tangential_force.norm(), f_s_crit, opt.threshold_tol))
         fl |= kContactSliding;
@@ -274,7 +286,7 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
       }
       if (fb.twisting_resistance && twist_ok) {
         const double limit = opt.twisting_limit ? opt.twisting_limit(ct, ld)
-                                                : k::twisting_limit(ld.a * res_lever_factor, f_s_crit);
+                                                : k::twisting_limit(ld.a * lever, f_s_crit);
         if (at_limit(ct.twisting_torque.norm(), limit, opt.threshold_tol)) fl |= kContactTwisting;
       }
       fb.flags[c] = fl;

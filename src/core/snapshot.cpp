@@ -104,6 +104,9 @@ void Snapshot::validate_and_wrap() {
         !ct.rolling_torque.allFinite() || !ct.twisting_torque.allFinite() ||
         !std::isfinite(ct.overlap) || !std::isfinite(ct.contact_radius))
       throw InputError(where + ": contact " + std::to_string(c) + " has a non-finite value");
+    if (has_contact_age && !(std::isfinite(ct.age) && ct.age >= 0))
+      throw InputError(where + ": contact " + std::to_string(c) + " has age " + format_exact(ct.age) +
+                       ", expected a finite number >= 0 (s)");
   }
 }
 

@@ -37,6 +37,7 @@ struct Contact {
   double overlap = 0;                    // delta = R_i + R_j - r_ij (m), < 0 in the JKR tail
   double contact_radius = 0;             // a (m); 0 if the model has none
   std::uint32_t flags = 0;               // ContactFlag bits
+  double age = 0;  // time since the contact formed (s); meaningful when Snapshot::has_contact_age
 };
 
 /// Particles (structure of arrays; all per-particle vectors have size() entries,
@@ -55,6 +56,7 @@ struct Snapshot {
 
   bool has_contacts = false;        // false: no contact list was stored (not "no contacts")
   std::vector<Contact> contacts;
+  bool has_contact_age = false;     // Contact::age was stored (the DEM writes it; dumps may not)
 
   /// Key/values: mu_f, w, r_p, rho_p, U0, Ad, seed, protocol, program, ...
   std::map<std::string, std::string> metadata;

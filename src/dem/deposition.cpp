@@ -305,6 +305,7 @@ Snapshot Deposition::snapshot() const {
   s.time = e.time();
   s.has_contacts = true;
   s.contacts = e.contacts();
+  s.has_contact_age = true;
   s.metadata = run_metadata(config_, derived_);
   s.set_meta("stop_reason", stop_reason_name(status_));
   if (status_ == StopReason::AtRest) s.set_meta("rest_rule", std::string(rest_rule()));

@@ -475,9 +475,10 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
   // resistances moves from F_C,sim to F_C,real = F_C,sim f^(2/5), the twisting lever arm
   // from a to a f^(-1/5). `grow` is the step's change of the rolling stiffness.
   double f_c_res = st.f_c, a_res = a, grow = 1;
+  const double age0 = st.age;
+  st.age += dt;  // counted always: snapshots store it (the caps a contact had depend on it)
   if (c.resting_age > 0) {
-    const double w0 = k::resting_resistance_weight(st.age, c.resting_age);
-    st.age += dt;
+    const double w0 = k::resting_resistance_weight(age0, c.resting_age);
     const double w1 = k::resting_resistance_weight(st.age, c.resting_age);
     f_c_res = st.f_c * (1 + (c.resting_force_factor - 1) * w1);
     a_res = a * (1 + (c.resting_radius_factor - 1) * w1);
@@ -886,6 +887,7 @@ std::vector<Contact> Engine::contacts() const {
     c.overlap = delta;
     c.contact_radius = st.a;
     c.flags = st.flags;
+    c.age = st.age;
     c.normal_force = o.force.dot(n) * n;
     c.tangential_force = o.force - c.normal_force;
     c.twisting_torque = o.torque_i.dot(n) * n;

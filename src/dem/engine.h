@@ -42,8 +42,8 @@ struct PairState {
   double r_eff = 0, m_eff = 0;     // cached at formation: R (m), m_eff (kg)
   double a0 = 0, f_c = 0, delta_c = 0;  // cached JKR a0 (m), F_C (N), delta_C (m)
   double xi_crit = 0;              // critical rolling displacement of this pair (m)
-  double age = 0;                  // time since the contact formed (s); counted only when the
-                                   // resistances change with age (StiffnessReduction)
+  double age = 0;                  // time the contact's law has been integrated (s): its age,
+                                   // less any time its spheres slept (resting caps depend on it)
   std::uint32_t flags = 0;         // ContactFlag bits of the last step
   std::uint8_t active = 0;         // 1 while the contact exists (hysteresis kept here)
 };

@@ -231,6 +231,12 @@ void write_contacts(const std::string& path, hid_t parent, const std::string& na
   write_dataset(path, g, "overlap", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, d1, ov.data());
   write_dataset(path, g, "contact_radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, d1, a.data());
   write_dataset(path, g, "flags", H5T_STD_U32LE, H5T_NATIVE_UINT32, d1, fl.data());
+  if (s.has_contact_age) {
+    std::vector<double> age(m);
+    for (std::size_t c = 0; c < m; ++c) age[c] = s.contacts[c].age;
+    write_dataset(path, g, "age", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, d1, age.data());
+    if (si) unit_attr(path, g, "age", "s");
+  }
   if (si) {
     unit_attr(path, g, "normal_force", "N");
     unit_attr(path, g, "tangential_force", "N");
@@ -765,7 +771,11 @@ struct H5Reader {
     const auto ov = read_all<double>(g + "/overlap", H5T_NATIVE_DOUBLE, {m});
     const auto a = read_all<double>(g + "/contact_radius", H5T_NATIVE_DOUBLE, {m});
     const auto fl = read_all<std::uint32_t>(g + "/flags", H5T_NATIVE_UINT32, {m});
+    // Optional (older files and other writers have none).
+    const bool has_age = H5Lexists(grp, "age", H5P_DEFAULT) > 0;
+    const auto age = has_age ? read_all<double>(g + "/age", H5T_NATIVE_DOUBLE, {m}) : std::vector<double>{};
     s.has_contacts = true;
+    s.has_contact_age = has_age;
     s.contacts.resize(m);
     for (hsize_t c = 0; c < m; ++c) {
       Contact& k = s.contacts[c];
@@ -778,6 +788,7 @@ struct H5Reader {
       k.overlap = ov[c];
       k.contact_radius = a[c];
       k.flags = fl[c];
+      if (has_age) k.age = age[c];
     }
   }
 

@@ -46,13 +46,13 @@ bool number(std::string_view t, T& v) {
 }
 
 // Column slots: 0 id1, 1 id2, 2..13 fn ft mr mt (x y z each), 14 overlap, 15 contact_radius,
-// 16 flags, 17..19 fr (LAMMPS pair granular's rolling force), 20 mt (signed twisting torque).
-// Other columns (fx fy fz, the total force) are ignored.
+// 16 flags, 17..19 fr (LAMMPS pair granular's rolling force), 20 mt (signed twisting torque),
+// 21 age (s, optional). Other columns (fx fy fz, the total force) are ignored.
 const char* const kNames[] = {"id1", "id2", "fnx", "fny", "fnz", "ftx", "fty", "ftz", "mrx", "mry", "mrz",
                               "mtx", "mty", "mtz", "overlap", "contact_radius", "flags", "frx", "fry", "frz",
-                              "mt"};
+                              "mt", "age"};
 constexpr int kSlots = sizeof kNames / sizeof kNames[0];
-constexpr int kFlagsSlot = 16, kFrSlot = 17, kMtSlot = 20;
+constexpr int kFlagsSlot = 16, kFrSlot = 17, kMtSlot = 20, kAgeSlot = 21;
 
 std::string quantity_list() {
   std::string l;
@@ -189,10 +189,11 @@ void read_lammps_contacts(const std::string& path, Snapshot& s, const ContactCol
     }
     steps.push_back(step);
     const auto m = static_cast<std::uint64_t>(count);
-    bool has_fr = false, has_mt = false;
+    bool has_fr = false, has_mt = false, has_age = false;
     for (int sl : slot_of_column) {
       has_fr = has_fr || (sl >= kFrSlot && sl < kFrSlot + 3);
       has_mt = has_mt || sl == kMtSlot;
+      has_age = has_age || sl == kAgeSlot;
     }
     std::vector<std::string> names;  // the file's column names, for messages
     {
@@ -244,13 +245,14 @@ void read_lammps_contacts(const std::string& path, Snapshot& s, const ContactCol
         } else if (sl == kFlagsSlot) {
           ok = number(tok[k], flags);
         } else {
-          ok = number(tok[k], v[sl]) && std::isfinite(v[sl]);
+          ok = number(tok[k], v[sl]) && std::isfinite(v[sl]) && (sl != kAgeSlot || v[sl] >= 0);
         }
         if (!ok)
           throw InputError(here() + "column '" + h_name(k) + "'" +
                            (h_name(k) == kNames[sl] ? std::string() : " (" + std::string(kNames[sl]) + ")") +
                            ": expected a finite " +
-                           (sl < 2 || sl == kFlagsSlot ? "integer" : "number") + ", found " +
+                           (sl < 2 || sl == kFlagsSlot ? "integer" : sl == kAgeSlot ? "number >= 0 (s)" : "number") +
+                           ", found " +
                            detail::quote_found(tok[k]));
       }
       Contact& ct = contacts[c];
@@ -292,9 +294,11 @@ void read_lammps_contacts(const std::string& path, Snapshot& s, const ContactCol
       ct.overlap = v[14];
       ct.contact_radius = v[15];
       ct.flags = flags;
+      ct.age = v[kAgeSlot];
     }
     s.contacts = std::move(contacts);
     s.has_contacts = true;
+    s.has_contact_age = has_age;
     return;
   }
 }

@@ -195,6 +195,7 @@ void write_lammps_contacts(const std::string& path, const Snapshot& s, bool over
   // compute pair/local prints it; the parts follow so that nothing is lost.
   b.put("ITEM: ENTRIES id1 id2 fx fy fz fnx fny fnz ftx fty ftz mrx mry mrz mtx mty mtz "
         "overlap contact_radius flags");
+  if (s.has_contact_age) b.put(" age");
   b.endl();
   for (const auto& c : s.contacts) {
     b.put(s.id[static_cast<std::size_t>(c.i)]);
@@ -211,6 +212,10 @@ void write_lammps_contacts(const std::string& path, const Snapshot& s, bool over
     b.put(c.contact_radius);
     b.sep();
     b.put(static_cast<std::int64_t>(c.flags));
+    if (s.has_contact_age) {
+      b.sep();
+      b.put(c.age);
+    }
     b.endl();
   }
   b.flush();

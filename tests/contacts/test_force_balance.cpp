@@ -8,6 +8,7 @@
 #include "contacts/contact_network.h"
 #include "contacts/force_balance.h"
 #include "core/errors.h"
+#include "dem/contact_kernels.h"  // resting_force_factor: the blend the DEM applies
 
 using namespace pack;
 using namespace pack::contacts;
@@ -158,6 +159,55 @@ TEST(ForceBalance, RecomputedCoulombLimitWithAdhesion) {
   fb = force_balance(s, opt);
   EXPECT_TRUE(fb.flags[1] & kContactSliding);
   EXPECT_TRUE(fb.flags[2] & kContactSliding);
+}
+
+// A reduced-stiffness run's caps blend from the simulated contact's (F_C of w_sim) to the
+// real material's (F_C of w) as a contact ages from resting_age to twice it; recompute
+// must blend each contact by its stored age, as the DEM did. Three contacts whose |F_t|
+// sits at the cap their age gives: young (0.5 t, the simulated cap), mid-blend (1.5 t,
+// halfway) and old (3 t) with |F_t| at the simulated cap, below its resting one.
+TEST(ForceBalance, ResistingCapsFollowEachContactsStoredAge) {
+  const double r = 1e-6, mu = 0.3, f = 1000, w_sim = 0.001, t_rest = 2e-8;
+  const double F = pack::dem::kernel::resting_force_factor(f);
+  Snapshot s = cluster(r);
+  s.set_meta("mu_f", mu);
+  s.set_meta("w_sim", w_sim);
+  s.set_meta("w", w_sim * F);
+  s.set_meta("stiffness_reduction", f);
+  s.set_meta("resting_age", t_rest);
+  const double fc_sim = 1.5 * std::numbers::pi * w_sim * (r / 2);
+  const double fne = 0.3 * fc_sim;
+  const double age[3] = {0.5 * t_rest, 1.5 * t_rest, 3 * t_rest};
+  const double fc_cap[3] = {fc_sim, fc_sim * (1 + (F - 1) * 0.5), fc_sim};
+  for (int c = 0; c < 3; ++c) {
+    Contact ct;
+    ct.i = c;
+    ct.j = c + 1;
+    ct.normal_force = Vec3(-fne, 0, 0);
+    ct.tangential_force = Vec3(0, mu * (fne + 2 * fc_cap[c]), 0);
+    ct.age = age[c];
+    s.contacts.push_back(ct);
+  }
+  s.has_contact_age = true;
+  s.validate_and_wrap();
+  ForceBalanceOptions opt;
+  opt.thresholds = ThresholdSource::Recompute;
+  opt.threshold_tol = 1e-9;
+  ForceBalance fb = force_balance(s, opt);
+  ASSERT_TRUE(fb.sliding_known) << fb.note;
+  EXPECT_TRUE(fb.flags[0] & kContactSliding);
+  EXPECT_TRUE(fb.flags[1] & kContactSliding);
+  EXPECT_FALSE(fb.flags[2] & kContactSliding);
+  EXPECT_NE(fb.limits.find("2 contacts younger than 2 resting_age"), std::string::npos) << fb.limits;
+  // Without ages every contact is taken as resting: only caps of the real w apply.
+  s.has_contact_age = false;
+  fb = force_balance(s, opt);
+  for (int c = 0; c < 3; ++c) EXPECT_FALSE(fb.flags[c] & kContactSliding) << c;
+  EXPECT_NE(fb.limits.find("no contact ages stored"), std::string::npos) << fb.limits;
+  // Negative or non-finite ages are refused when the snapshot is checked.
+  s.has_contact_age = true;
+  s.contacts[1].age = -1e-9;
+  EXPECT_THROW(s.validate_and_wrap(), InputError);
 }
 
 // Rolling / twisting thresholds: limits supplied by the caller replace the DEM's.

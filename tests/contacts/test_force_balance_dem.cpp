@@ -80,6 +80,13 @@ TEST(ForceBalanceDem, StoredFlagsAgreeWithRecomputedThresholdsAtRest) {
   ASSERT_EQ(reason, dem::StopReason::AtRest) << dem::stop_reason_name(reason);
   ASSERT_GT(s.contacts.size(), 60u);
   const std::size_t n = s.contacts.size();
+  // The snapshot stores each contact's age (the caps of a young contact are the simulated
+  // contact's, of a resting one the real material's): positive, at most the run's time.
+  ASSERT_TRUE(s.has_contact_age);
+  for (const Contact& ct : s.contacts) {
+    EXPECT_GT(ct.age, 0.0);
+    EXPECT_LE(ct.age, s.time);
+  }
   ForceBalanceOptions flags_opt;
   flags_opt.thresholds = ThresholdSource::Flags;
   const ForceBalance stored = force_balance(s, flags_opt);

@@ -131,8 +131,10 @@ inline pack::Snapshot random_snapshot(std::size_t n, unsigned seed, bool contact
       c.overlap = (u(rng) - 0.2) * 1e-9;
       c.contact_radius = u(rng) * 1e-8;
       c.flags = static_cast<std::uint32_t>(k % 16);
+      c.age = k == 0 ? 0.0 : u(rng) * 1e-5;
       s.contacts.push_back(c);
     }
+    s.has_contact_age = true;
   }
   s.metadata["mu_f"] = "0.1";
   s.metadata["Ad"] = pack::format_exact(48.0 / 7);

@@ -166,7 +166,19 @@ TEST(ContactReader, WriteThenReadIsBitExact) {
     EXPECT_TRUE(same_bits(x.overlap, y.overlap));
     EXPECT_TRUE(same_bits(x.contact_radius, y.contact_radius));
     EXPECT_EQ(x.flags, y.flags);
+    EXPECT_TRUE(same_bits(x.age, y.age));
   }
+  EXPECT_TRUE(back.has_contact_age);
+  // Without ages the column is not written, and none are read.
+  Snapshot no_age = r;
+  no_age.has_contact_age = false;
+  const std::string pa = scratch("contacts_noage.dump");
+  pack::io::write_lammps_contacts(pa, no_age);
+  Snapshot back2 = r;
+  back2.has_contacts = false;
+  back2.has_contact_age = false;
+  pack::io::read_lammps_contacts(pa, back2);
+  EXPECT_FALSE(back2.has_contact_age);
   // Zero contacts read back as an (empty) contact list.
   Snapshot none = r;
   none.contacts.clear();
@@ -199,6 +211,9 @@ TEST(ContactReader, BadContactFilesNameTheLine) {
   p = write_text("c3.dump", contacts("id1 id2 overlap", {"7 10 nan"}));
   EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
                   "c3.dump:10: column 'overlap': expected a finite number, found 'nan'");
+  p = write_text("c3b.dump", contacts("id1 id2 age", {"7 10 -1e-9"}));
+  EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
+                  "c3b.dump:10: column 'age': expected a finite number >= 0 (s), found '-1e-9'");
   p = write_text("c4.dump", contacts("id1 id2", {"7 10"}, 0) + contacts("id1 id2", {"7 10"}, 1));
   EXPECT_CONTAINS(message_of([&] { pack::io::read_lammps_contacts(p, r); }),
                   "c4.dump: no contact frame with timestep 5 (the snapshot's); timesteps present: 0, 1 (2 frames)");

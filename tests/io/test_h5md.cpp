@@ -55,6 +55,7 @@ void delete_link(const std::string& file, const char* path) {
 
 void expect_same_contacts(const Snapshot& a, const Snapshot& b) {
   ASSERT_EQ(a.has_contacts, b.has_contacts);
+  ASSERT_EQ(a.has_contact_age, b.has_contact_age);
   ASSERT_EQ(a.contacts.size(), b.contacts.size());
   for (std::size_t c = 0; c < a.contacts.size(); ++c) {
     const auto &x = a.contacts[c], &y = b.contacts[c];
@@ -67,6 +68,7 @@ void expect_same_contacts(const Snapshot& a, const Snapshot& b) {
     EXPECT_TRUE(same_bits(x.overlap, y.overlap));
     EXPECT_TRUE(same_bits(x.contact_radius, y.contact_radius));
     EXPECT_EQ(x.flags, y.flags);
+    if (a.has_contact_age) EXPECT_TRUE(same_bits(x.age, y.age));
   }
 }
 
@@ -237,6 +239,13 @@ TEST(H5md, OptionalArraysAbsentStayAbsent) {
   EXPECT_TRUE(b.type.empty());
   EXPECT_TRUE(b.velocity.empty());
   EXPECT_TRUE(b.metadata.empty());
+  // A contact list without ages (another writer's, or an older file) reads back without.
+  Snapshot c = random_snapshot(6, 15, true);
+  c.has_contact_age = false;
+  pack::io::write_h5md(p, c, {}, true);
+  const Snapshot d = pack::io::read_snapshot(p);
+  ASSERT_TRUE(d.has_contacts);
+  EXPECT_FALSE(d.has_contact_age);
 }
 
 TEST(H5md, MissingDatasetIsNamed) {

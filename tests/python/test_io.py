@@ -23,6 +23,7 @@ def full_snapshot(n=50, seed=1):
         "overlap": rng.uniform(-1e-3, 1e-3, m),
         "contact_radius": rng.uniform(0, 0.1, m),
         "flags": rng.integers(0, 16, m),
+        "age": rng.uniform(0, 1e-5, m),
     }
     return ap.Snapshot(
         pos, rng.uniform(0.3, 0.6, n), ap.Box((0, 0, 0), (10, 10, 8), (True, True, False)),
@@ -39,6 +40,7 @@ def assert_same(a, b):
     for k, v in a.metadata.items():
         assert b.metadata[k] == v
     ca, cb = a.contacts, b.contacts
+    assert set(ca) == set(cb)
     for k in ca:
         np.testing.assert_array_equal(ca[k], cb[k], err_msg=k)
 
@@ -74,6 +76,8 @@ def test_h5md_layout_with_h5py(tmp_path):
         assert p["position/step"][0] == 1234
         np.testing.assert_array_equal(f["contacts/i"][()], s.contacts["i"])
         np.testing.assert_array_equal(f["contacts/normal_force"][()], s.contacts["normal_force"])
+        np.testing.assert_array_equal(f["contacts/age"][()], s.contacts["age"])
+        assert f["contacts/age"].attrs["unit"] in (b"s", "s")
         assert f["parameters"].attrs["protocol"] in (b"test", "test")
 
 

@@ -109,13 +109,13 @@ po::options_description make_options(Cli& c) {
     ("contact-file", po::value(&c.contact_file),
         "contact list with forces and torques for a LAMMPS dump, joined by particle ids and "
         "timestep: a dump local / pair-local style file with columns id1 id2 [fnx fny fnz ftx "
-        "fty ftz mrx mry mrz mtx mty mtz overlap contact_radius flags] (dem-pack writes it "
-        "beside its dump; forces N, torques N m)")
+        "fty ftz mrx mry mrz mtx mty mtz overlap contact_radius flags age] (dem-pack writes it "
+        "beside its dump; forces N, torques N m, age s)")
     ("contact-columns", po::value(&c.contact_columns),
         "which column of --contact-file holds which quantity, for files LAMMPS writes (columns "
         "named c_ID[k] by compute property/local and pair/local): comma-separated "
         "QUANTITY=COLUMN, quantities id1 id2 fnx fny fnz ftx fty ftz mrx mry mrz mtx mty mtz "
-        "overlap contact_radius flags, or frx fry frz (pair granular's rolling force, values "
+        "overlap contact_radius flags age, or frx fry frz (pair granular's rolling force, values "
         "5-7) and mt (its signed twisting torque, value 9) instead of mr*, mt*; e.g. "
         "id1=c_pp[1],id2=c_pp[2],fnx=c_pl[1],fny=c_pl[2],fnz=c_pl[3]")
     ("radius", po::value(&c.radius),

@@ -27,7 +27,7 @@ std::array<bool, 3> to_flags3(const py::handle& obj) {
 void set_contacts(Snapshot& s, const py::dict& c) {
   static const std::vector<std::string> keys = {"i", "j", "normal_force", "tangential_force",
                                                 "rolling_torque", "twisting_torque", "overlap",
-                                                "contact_radius", "flags"};
+                                                "contact_radius", "flags", "age"};
   for (const auto& item : c) {
     const auto key = py::str(item.first).cast<std::string>();
     check_word(key, keys, "contacts key");
@@ -65,6 +65,8 @@ void set_contacts(Snapshot& s, const py::dict& c) {
   };
   scalar("overlap", &Contact::overlap);
   scalar("contact_radius", &Contact::contact_radius);
+  scalar("age", &Contact::age);
+  s.has_contact_age = c.contains("age");
   if (c.contains("flags")) {
     auto v = to_vector<std::int64_t>(c["flags"], "contacts['flags']");
     sized("flags", v.size());
@@ -92,6 +94,7 @@ py::dict contact_views(const py::object& self) {
   d["overlap"] = view1(&first->overlap, n, st, self);
   d["contact_radius"] = view1(&first->contact_radius, n, st, self);
   d["flags"] = view1(&first->flags, n, st, self);
+  if (s.has_contact_age) d["age"] = view1(&first->age, n, st, self);
   return d;
 }
 
@@ -171,7 +174,7 @@ void init_core(py::module_& m) {
            "wrapped). positions (N, 3), radii (N,) in one length unit; ids default to 1..N; metadata values "
            "are numbers or strings (keys as in the H5MD parameters: mu_f, w, r_p, rho_p, U0, Ad, seed, ...); "
            "contacts a dict of arrays i, j (particle indices, -1 = floor) and optionally normal_force, "
-           "tangential_force, rolling_torque, twisting_torque (M, 3), overlap, contact_radius, flags. "
+           "tangential_force, rolling_torque, twisting_torque (M, 3), overlap, contact_radius, flags, optionally age (s). "
            "Raises InputError (a ValueError) naming the particle for bad data.")
       .def("__len__", &Snapshot::size)
       .def_property_readonly("n", &Snapshot::size)
@@ -205,7 +208,7 @@ void init_core(py::module_& m) {
         if (!self.cast<const Snapshot&>().has_contacts) return py::none();
         return contact_views(self);
       }, "dict of read-only views: i, j (indices, -1 = floor), normal_force, tangential_force, rolling_torque, "
-         "twisting_torque (M, 3; on i, SI), overlap, contact_radius, flags (CONTACT_* bits); None without a list")
+         "twisting_torque (M, 3; on i, SI), overlap, contact_radius, flags (CONTACT_* bits), age (s; only when stored); None without a list")
       .def_property_readonly("metadata", [](const Snapshot& s) { return s.metadata; },
                              "copy of the metadata as a dict of strings")
       .def("meta", &Snapshot::meta_double, py::arg("key"),

@@ -62,8 +62,14 @@ inline constexpr double kJkrPulloffS = 0.55032120814910446;  // 6^(-1/3)
 /// s = [sqrt(2m) + sqrt(-2m + (4/3)/sqrt(2m))] / 2.
 /// Valid for delta >= -delta_C; below that the contact does not exist and the pull-off
 /// root is returned. delta_C > 0. Returns s = sqrt(a/a0).
+inline double jkr_root_scaled(double d) noexcept;
 inline double jkr_root(double delta, double delta_c) noexcept {
-  const double d = delta / (kCbrt6 * delta_c);
+  return jkr_root_scaled(delta / (kCbrt6 * delta_c));
+}
+/// jkr_root of the scaled overlap d = delta / (6^(1/3) delta_C) (the form the contact law
+/// calls: it keeps 1 / (6^(1/3) delta_C) per contact, a multiplication where the division
+/// was one of the longest steps of its chain).
+inline double jkr_root_scaled(double d) noexcept {
   const double p3 = d / 6.0;             // P/3 with P = d/2
   const double q2 = -1.0 / 36.0;         // Q/2 with Q = -1/18
   const double disc = q2 * q2 + p3 * p3 * p3;
@@ -102,9 +108,13 @@ inline double jkr_contact_radius(double delta, double a0, double delta_c) noexce
 /// term would more than double the Newton step the Newton step is taken. Falls back to the
 /// closed form if the guess is unusable, the iterate enters the unstable branch or 20
 /// iterations do not converge. `iterations` receives the count (-1: the closed form).
+inline double jkr_root_newton_scaled(double d, double s_guess, int* iterations = nullptr) noexcept;
 inline double jkr_root_newton(double delta, double delta_c, double s_guess,
                               int* iterations = nullptr) noexcept {
-  const double d = delta / (kCbrt6 * delta_c);
+  return jkr_root_newton_scaled(delta / (kCbrt6 * delta_c), s_guess, iterations);
+}
+/// jkr_root_newton of the scaled overlap d = delta / (6^(1/3) delta_C) (see jkr_root_scaled).
+inline double jkr_root_newton_scaled(double d, double s_guess, int* iterations) noexcept {
   double s = s_guess;
   int it = 0;
   double prev = INFINITY;
@@ -132,7 +142,7 @@ inline double jkr_root_newton(double delta, double delta_c, double s_guess,
     }
   }
   if (iterations) *iterations = -1;  // closed form used
-  return jkr_root(delta, delta_c);
+  return jkr_root_scaled(d);
 }
 /// a(delta) by jkr_root_newton, warm-started from a previous contact radius `a_guess` (m).
 inline double jkr_contact_radius_newton(double delta, double a0, double delta_c, double a_guess,

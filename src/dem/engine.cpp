@@ -403,7 +403,7 @@ void Engine::form_contact(PairState& st, double ri, double rj, double inv_mi, do
   if (c.adhesive) {
     st.f_c = k::jkr_pulloff_force(st.r_eff, c.work_adhesion);
     st.a0 = k::jkr_zero_load_radius(st.r_eff, c.work_adhesion, c.e_eff);
-    st.delta_c = k::jkr_pulloff_distance(st.a0, st.r_eff);
+    st.inv_dc6 = 1.0 / (k::kCbrt6 * k::jkr_pulloff_distance(st.a0, st.r_eff));
     if (c.damping)
       st.eta_jkr = k::damping_coefficient(c.damping_alpha, st.m_eff, k::normal_stiffness(c.e_eff, st.a0));
   }
@@ -443,11 +443,13 @@ template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
   if constexpr (kAdh) {
     // Hysteresis: formed at delta = 0 (caller), broken at delta = -delta_C (JKR; a
     // release_overlap_fraction below 1 breaks it earlier, to emulate LAMMPS 2021).
-    if (in.delta < -c.release_overlap_fraction * st.delta_c) {
+    // d = delta / (6^(1/3) delta_C), so delta = -delta_C is d 6^(1/3) = -1.
+    const double d = in.delta * st.inv_dc6;
+    if (d * k::kCbrt6 < -c.release_overlap_fraction) {
       st = PairState{};
       return false;
     }
-    s = st.s > 0 ? k::jkr_root_newton(in.delta, st.delta_c, st.s) : k::jkr_root(in.delta, st.delta_c);
+    s = st.s > 0 ? k::jkr_root_newton_scaled(d, st.s) : k::jkr_root_scaled(d);
     st.s = s;
     a = st.a0 * s * s;
     f_ne = k::jkr_force_from_root(s, st.f_c);
@@ -913,8 +915,9 @@ std::vector<Contact> Engine::contacts() const {
 
 // ---------------------------------------------------------------- checkpoints
 namespace {
-// The last byte is the format: 5 added the contact age, 6 the JKR root and dashpot.
-constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '6'};
+// The last byte is the format: 5 added the contact age, 6 the JKR root and dashpot, 7 the
+// scaled overlap's factor 1 / (6^(1/3) delta_C) in place of delta_C.
+constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '7'};
 template <class T>
 void put(std::ostream& o, const T& v) {
   o.write(reinterpret_cast<const char*>(&v), sizeof(T));

@@ -40,7 +40,8 @@ struct PairState {
   double eta_jkr = 0;              // JKR normal dashpot over s: alpha sqrt(2 E* a0 m_eff)
                                    // (k_N = 2 E* a0 s^2), cached at formation (kg/s)
   double r_eff = 0, m_eff = 0;     // cached at formation: R (m), m_eff (kg)
-  double a0 = 0, f_c = 0, delta_c = 0;  // cached JKR a0 (m), F_C (N), delta_C (m)
+  double a0 = 0, f_c = 0;          // cached JKR a0 (m), F_C (N)
+  double inv_dc6 = 0;              // cached 1 / (6^(1/3) delta_C) (1/m): the law's scaled overlap
   double xi_crit = 0;              // critical rolling displacement of this pair (m)
   double age = 0;                  // time the contact's law has been integrated (s): its age,
                                    // less any time its spheres slept (resting caps depend on it)

@@ -175,7 +175,7 @@ const std::vector<KeyRow>& rows() {
         "sphere waits this long to be injected, or, once all are in, the motion makes no new "
         "low for this long (a longest hop: 2 sqrt(2 (H + 2 r_p) / g_sim), pile to lid and back)",
         [](DemConfig& c, double x, const std::string& w) { c.stall_time = positive(x, w, "stall-time"); });
-    num("rest-window", "s", "H/U0", "network rule: at rest also when, all spheres in, every "
+    num("rest-window", "s", "H/(2 U0)", "network rule: at rest also when, all spheres in, every "
         "sphere touches something, no contact is at a sliding, rolling or twisting limit and "
         "the set of touching pairs has not changed for this long (the spheres then only ring "
         "elastically about a final network); 0: off, the speed rule alone",
@@ -423,7 +423,9 @@ Derived derive(const DemConfig& c) {
   // progress, not a stall.
   const double longest_hop =
       d.gravity_sim > 0 ? 2 * std::sqrt(2 * (d.height + 2 * r_p) / d.gravity_sim) : 0.0;
-  d.rest_window = c.rest_window >= 0 ? c.rest_window : d.height / c.u0;
+  // Rest window: half a fall, H/(2 U0) (tools/dem-pack/README.md, "The rest window": the
+  // packings of H/U0 to 4e-4 in phi and 1.2e-3 in Z, 4-10 % sooner).
+  d.rest_window = c.rest_window >= 0 ? c.rest_window : 0.5 * d.height / c.u0;
   d.stall_time = c.stall_time > 0 ? c.stall_time
                                   : std::max(20 * d.height / c.u0, 2 * longest_hop);
   // Rayleigh time t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) (Li, Xu, Thornton 2005)

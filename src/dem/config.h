@@ -64,7 +64,7 @@ struct DemConfig {
   std::int64_t check_every = 1000;  // steps between stop-rule checks
   double stall_time = 0;          // stalled: no new low of the motion for this long (s); 0: rule
   double rest_window = -1;        // at rest also when the contact network held this long
-                                  // (s); -1: H/U0; 0: off (speed rule only)
+                                  // (s); -1: H/(2 U0); 0: off (speed rule only)
   double freeze_depth = 0;        // work-skipping: freeze resting spheres this many r_p
                                   // below the lowest moving one (0: off); see Engine
   double freeze_displacement = 1e-4;  // "moving": displaced by this x r_p per check

@@ -16,7 +16,7 @@ plot 'collapse_3_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit,
      'collapse_3.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 5.529', \
      'collapse_3.dat' index 3 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 4 title 'Z = 3.77', \
      'collapse_3.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 5 title 'Z = 3.072', \
-     'collapse_3.dat' index 5 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 6 title 'Z = 3.029', \
+     'collapse_3.dat' index 5 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 6 title 'Z = 3.048', \
      'collapse_3.dat' index 6 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 7 title 'Z = 3.053'
 set terminal svg size 900,600 enhanced
 set output out.'.svg'

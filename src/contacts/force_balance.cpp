@@ -129,6 +129,7 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
     // kernel::resting_resistance_weight): with stored contact ages each contact gets its own
     // blend, as the DEM applied it; without, every contact is taken as resting.
     double res_fc_factor = 1, res_lever_factor = 1, res_age = 0;
+    std::size_t n_young = 0;  // contacts whose stored age puts them below full resting caps
     std::string res_text;
     {
       const auto age = s.meta_double("resting_age"), w_real = s.meta_double("w"),
@@ -138,14 +139,8 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
         res_fc_factor = k::resting_force_factor(*f_red);
         res_lever_factor = k::resting_radius_factor(*f_red);
         res_age = *age;
-        std::size_t young = 0;
-        if (s.has_contact_age)
-          for (const Contact& c : s.contacts) young += k::resting_resistance_weight(c.age, res_age) < 1;
         res_text = "; resting contacts resist with F_C of w = " + num(*w_real) +
-                   " J/m^2 (metadata 'w', resting_age " + num(*age) + " s) and the twisting lever a f^(-1/5)" +
-                   (s.has_contact_age ? "; " + std::to_string(young) +
-                                            " contacts younger than 2 resting_age blend the two by their stored age"
-                                      : "; no contact ages stored: every contact taken as resting");
+                   " J/m^2 (metadata 'w', resting_age " + num(*age) + " s) and the twisting lever a f^(-1/5)";
       }
     }
     auto check = [&](const Param& p, const char* name, const char* range, bool ok) {
@@ -269,6 +264,7 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
       }
       std::uint32_t fl = ct.flags & kContactAdhesiveTail;
       const double res_w = res_age > 0 && s.has_contact_age ? k::resting_resistance_weight(ct.age, res_age) : 1.0;
+      n_young += res_w < 1;
       const double f_c_res = ld.f_c * (1 + (res_fc_factor - 1) * res_w);
       const double lever = 1 + (res_lever_factor - 1) * res_w;
       const double f_s_crit = fb.sliding_known ? k::sliding_limit(mu.value.value_or(0), ld.f_ne, f_c_res) : 0;
@@ -299,6 +295,10 @@ ForceBalance force_balance(const Snapshot& s, const ForceBalanceOptions& opt) {
     text += "; F_ne: the elastic " + std::string(wv > 0 ? "JKR" : "Hertz") + " force of a for " +
             std::to_string(fb.n_fne_elastic) + " contacts, the snapshot's normal force for " +
             std::to_string(fb.n_fne_snapshot);
+    if (res_age > 0)
+      res_text += s.has_contact_age ? "; " + std::to_string(n_young) +
+                                          " contacts younger than 2 resting_age blend the two by their stored age"
+                                    : "; no contact ages stored: every contact taken as resting";
     fb.limits = "recomputed: " + (text.empty() ? std::string("nothing") : text) + res_text;
   }
 

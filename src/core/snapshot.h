@@ -37,7 +37,7 @@ struct Contact {
   double overlap = 0;                    // delta = R_i + R_j - r_ij (m), < 0 in the JKR tail
   double contact_radius = 0;             // a (m); 0 if the model has none
   std::uint32_t flags = 0;               // ContactFlag bits
-  double age = 0;  // time since the contact formed (s); meaningful when Snapshot::has_contact_age
+  double age = 0;  // the contact's age (s; the DEM's: time its law was integrated), when Snapshot::has_contact_age
 };
 
 /// Particles (structure of arrays; all per-particle vectors have size() entries,

@@ -24,9 +24,15 @@ PHI_ALP, Z_ALP = 0.125, 2.0                            # ALP: 1/2^3, Z = 2 (the 
 LOW_PLATEAU, HIGH_PLATEAU = 1e-4, 1.0                  # mu_f <= 1e-4 and mu_f >= 1
 NEAR_SIX = 0.4       # "Z_max near 6": the paper's own largest Z, 6.40, is 0.40 above 6
 COLLAPSE_CHI2 = 2.0  # collapse: chi2/dof of the master curve against seed-averaged curves
+SHAPE_P = (0.1, 0.5)  # the shape of P_>: omega_s where it falls to 0.1 over where it falls to 0.5
 P_OUT = math.erfc(2 / math.sqrt(2))  # 0.0455: chance of a correct point to lie beyond 2 s.e.
 ALPHA = 0.05         # a test rejects at p < 0.05
 NO_ERROR = "no error to compare with: one packing per grid point gives phi no standard error"
+
+
+def fmt_p(p):
+    """A p-value for the text: two digits, and no spurious precision far in the tail."""
+    return "< 1e-10" if p < 1e-10 else f"= {p:.2g}"
 
 
 def fmt(v, e=None, digits=3):
@@ -76,6 +82,35 @@ def binomial_p(k, n, p=P_OUT):
     return sum(math.comb(n, i) * p ** i * (1 - p) ** (n - i) for i in range(k, n + 1))
 
 
+def omega_s_at(curve, p):
+    """omega_s where a P_>(omega_s) table [(omega_s, P_>), ...] (omega_s increasing) first
+    falls below p, interpolated linearly in log omega_s and log P_> between its two rows;
+    None when the table ends before it gets there."""
+    for (x0, p0), (x1, p1) in zip(curve, curve[1:]):
+        if p1 < p <= p0 and x0 > 0 and p1 > 0:
+            t = math.log(p / p0) / math.log(p1 / p0)
+            return math.exp(math.log(x0) + t * math.log(x1 / x0))
+    return None
+
+
+def shape_ratio(curve):
+    """x_0.1 / x_0.5 of one P_>(omega_s) curve, x_P the omega_s where P_> falls to P.
+
+    A rescaling omega_s -> c omega_s leaves it unchanged, so curves that collapse onto
+    P_> = q f(omega_s Z^gamma) with q and f common to one Ad (the paper's form, any f)
+    all have the same ratio, whatever gamma: comparing it across mu_f tests the collapse
+    without a model of the master curve. An exponential gives ln 10 / ln 2 = 3.32, a
+    stretched exponential exp(-(x/x0)^beta) (ln 10 / ln 2)^(1/beta). None when the
+    table does not reach P_> = 0.1."""
+    hi, lo = (omega_s_at(curve, p) for p in SHAPE_P)
+    return None if hi is None or lo is None else hi / lo
+
+
+def read_curve(path):
+    """A voro-analyze --omega-s-table file as [(omega_s, P_>), ...]."""
+    return [(float(r["omega_s"]), float(r["P_greater"])) for r in read_csv(path)[1]]
+
+
 class Point:
     """One grid point (Ad, mu_f): the mean over its packings at rest and its error.
 
@@ -93,6 +128,8 @@ class Point:
         self.done = self.n_rows >= n_seeds
         self.measured = self.done and self.n_rest > 0
         self.phi = self.phi_err = self.z = self.z_err = None
+        self.shapes = []  # shape_ratio of each packing at rest with a P_> table (Campaign)
+        self.shape = self.shape_err = None
         if not rest:
             return
         n = len(rest)
@@ -127,6 +164,41 @@ class Campaign:
                 self.points[(ad, mu)] = Point(ad, mu, at(self.rows, ad, mu), at(rest, ad, mu), self.n_seeds)
         self.fits = self._json(os.path.join(rdir, "fits", "fits.json"))
         self.fit_status = self._json(os.path.join(rdir, "fits", "status.json"))
+        self._shapes(rest)
+
+    def _shapes(self, rest):
+        """The shape ratio of every packing at rest (its runs/<id>/pgt.csv), and per grid
+        point their mean with the standard error s/sqrt(n), s the seed-to-seed standard
+        deviation pooled over the points of the Ad (as the other errors, campaign.py)."""
+        for r in rest:
+            path = os.path.join(self.rdir, "runs", r["id"], "pgt.csv")
+            if not os.path.exists(path):
+                continue
+            v = shape_ratio(read_curve(path))
+            if v is not None:
+                self.point(float(r["Ad"]), float(r["mu_f"])).shapes.append(v)
+        for ad in self.ads:
+            pts = [self.point(ad, m) for m in self.mus]
+            ss = sum(sum((v - sum(p.shapes) / len(p.shapes)) ** 2 for v in p.shapes) for p in pts if p.shapes)
+            dof = sum(len(p.shapes) - 1 for p in pts if p.shapes)
+            sd = math.sqrt(ss / dof) if dof > 0 else None
+            for p in pts:
+                if p.shapes:
+                    p.shape = sum(p.shapes) / len(p.shapes)
+                    p.shape_err = sd / math.sqrt(len(p.shapes)) if sd else None
+
+    def shape_test(self, ad):
+        """(chi^2, dof, p, lowest, highest) of the shape ratios of the measured points of
+        one Ad about their weighted mean; None with fewer than two such points."""
+        pts = [p for p in (self.point(ad, m) for m in self.mus)
+               if p.measured and p.shape is not None and p.shape_err]
+        if len(pts) < 2:
+            return None
+        w = [1 / p.shape_err ** 2 for p in pts]
+        m = sum(wi * p.shape for wi, p in zip(w, pts)) / sum(w)
+        chi2 = sum(wi * (p.shape - m) ** 2 for wi, p in zip(w, pts))
+        return chi2, len(pts) - 1, chi2_p(chi2, len(pts) - 1), min(pts, key=lambda p: p.shape), \
+            max(pts, key=lambda p: p.shape)
 
     @staticmethod
     def _csv(path):
@@ -392,8 +464,12 @@ def collapse_claims(c):
             continue
         eos = c.fit("eos", ad)
         g_eos = f"; gamma of the EOS {fmt(*param(eos, 'gamma'))}" if eos and eos.get("usable") else ""
+        t = c.shape_test(ad)
+        shape = (f"; shape x_0.1/x_0.5 from {t[3].shape:.3g} (mu_f={t[3].mu:g}) to {t[4].shape:.3g} "
+                 f"(mu_f={t[4].mu:g}), chi^2 = {t[0]:.3g} over {t[1]} d.o.f., p {fmt_p(t[2])} (table below)"
+                 if t else "")
         ours = (", ".join(f"{k} = {fmt(*param(f, k))}" for k in ("q", "gamma", "y0", "beta")) +
-                f"; chi2/dof = {f['chi2_reduced']:.3g} over {f['n_points']} points{g_eos}")
+                f"; chi2/dof = {f['chi2_reduced']:.3g} over {f['n_points']} points{g_eos}{shape}")
         out.append(claim(cid, text, "collapse", ours, rule,
                          "agree" if f["chi2_reduced"] <= COLLAPSE_CHI2 else "disagree"))
     return out
@@ -594,6 +670,31 @@ def values_so_far(c):
     return lines + grid_table(c, cell)
 
 
+def shapes_table(c):
+    """The shape ratio x_0.1/x_0.5 of P_>(omega_s) per grid point, and per Ad a test of
+    its equality across mu_f: the collapse's condition that assumes no master curve."""
+    lines = ["x_P is the omega_s where P_>(omega_s) falls to P; the ratio x_0.1/x_0.5 does not change "
+             "when omega_s is rescaled, so P_> curves that collapse onto q f(omega_s Z^gamma) (any f, q "
+             "and gamma of one Ad) share it. An exponential has ln 10 / ln 2 = 3.32, a tail thinner "
+             "than exponential less, a fatter one more. `ratio ± s.e. (n)`, n packings at rest, the "
+             "error from the seed-to-seed spread pooled over the Ad; read from each packing's "
+             "`runs/<id>/pgt.csv`.", ""]
+
+    def cell(p):
+        if p.shape is None:
+            return "·"
+        return f"{p.shape:.3f}" + (f" ± {p.shape_err:.3f}" if p.shape_err else "") + f" ({len(p.shapes)})"
+
+    lines += grid_table(c, cell) + [""]
+    for ad in c.ads:
+        t = c.shape_test(ad)
+        if t:
+            lines.append(f"- Ad = {ad:g}: over the {t[1] + 1} measured points chi^2 = {t[0]:.3g} with "
+                         f"{t[1]} d.o.f. about their weighted mean, p {fmt_p(t[2])}; lowest {t[3].shape:.3f} "
+                         f"(mu_f = {t[3].mu:g}), highest {t[4].shape:.3f} (mu_f = {t[4].mu:g}).")
+    return lines
+
+
 def provenance(c):
     def distinct(col):
         vals = sorted({r.get(col, "") for r in c.rows})
@@ -660,6 +761,7 @@ def write_report(c, out, notes_path):
         L.append(f"| {x['id']} | {esc(x['claim'])} | {esc(x['paper'])} | {esc(x['ours'])} | {esc(x['rule'])} | {esc(v)} |")
     L += ["", "## Coverage (packings at rest / seeds per grid point)", ""] + coverage(c)
     L += ["", "## Values so far (phi / Z per grid point)", ""] + values_so_far(c)
+    L += ["", "## Shape of P_>(omega_s) per grid point (the collapse without a master curve)", ""] + shapes_table(c)
     L += ["", "## Provenance", ""] + provenance(c)
     L += ["", "## Figures", ""]
     for name, fig, what in FIGURES:

@@ -13,11 +13,11 @@ set yrange [1e-3:1.2]
 plot 'collapse_2_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit, Ad=8', \
      'collapse_2.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 6.24', \
      'collapse_2.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 6.169', \
-     'collapse_2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 5.526', \
+     'collapse_2.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 5.542', \
      'collapse_2.dat' index 3 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 4 title 'Z = 4.172', \
      'collapse_2.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 5 title 'Z = 3.301', \
      'collapse_2.dat' index 5 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 6 title 'Z = 3.231', \
-     'collapse_2.dat' index 6 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 7 title 'Z = 3.226'
+     'collapse_2.dat' index 6 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 7 title 'Z = 3.212'
 set terminal svg size 900,600 enhanced
 set output out.'.svg'
 replot

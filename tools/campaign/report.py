@@ -16,7 +16,7 @@ import math
 import os
 import sys
 
-from campaign import atomic_write, read_csv, same  # the helpers beside this script
+from campaign import atomic_write, fail, read_csv, same  # the helpers beside this script
 
 SQRT3x2 = 2 * math.sqrt(3)
 PHI_RLP, PHI_RCP, Z_RLP, Z_RCP = 0.55, 0.64, 4.0, 6.0  # the paper's text: RLP ~ 0.55, RCP ~ 0.64
@@ -107,8 +107,18 @@ def shape_ratio(curve):
 
 
 def read_curve(path):
-    """A voro-analyze --omega-s-table file as [(omega_s, P_>), ...]."""
-    return [(float(r["omega_s"]), float(r["P_greater"])) for r in read_csv(path)[1]]
+    """A voro-analyze --omega-s-table file as [(omega_s, P_>), ...]; a missing column or a
+    value that is not a number stops the report with the file and the data row named."""
+    out = []
+    for k, r in enumerate(read_csv(path)[1], start=1):
+        try:
+            out.append((float(r["omega_s"]), float(r["P_greater"])))
+        except KeyError as e:
+            fail(f"{path}: no column {e} (expected omega_s, P_greater)")
+        except ValueError:
+            fail(f"{path}: data row {k}: omega_s '{r['omega_s']}', P_greater '{r['P_greater']}' "
+                 "(expected numbers)")
+    return out
 
 
 class Point:

@@ -19,14 +19,7 @@ import subprocess
 import sys
 import tempfile
 
-FAILS = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        FAILS.append(what)
-    return cond
+from pycheck import FAILS, check  # the helper beside this script
 
 
 GRID = [10 ** (-3 + k / 20) for k in range(81)]  # voro-analyze's default omega_s grid

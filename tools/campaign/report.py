@@ -178,14 +178,14 @@ class Campaign:
             if v is not None:
                 self.point(float(r["Ad"]), float(r["mu_f"])).shapes.append(v)
         for ad in self.ads:
-            pts = [self.point(ad, m) for m in self.mus]
-            ss = sum(sum((v - sum(p.shapes) / len(p.shapes)) ** 2 for v in p.shapes) for p in pts if p.shapes)
-            dof = sum(len(p.shapes) - 1 for p in pts if p.shapes)
+            pts = [p for p in (self.point(ad, m) for m in self.mus) if p.shapes]
+            for p in pts:
+                p.shape = sum(p.shapes) / len(p.shapes)
+            ss = sum((v - p.shape) ** 2 for p in pts for v in p.shapes)
+            dof = sum(len(p.shapes) - 1 for p in pts)
             sd = math.sqrt(ss / dof) if dof > 0 else None
             for p in pts:
-                if p.shapes:
-                    p.shape = sum(p.shapes) / len(p.shapes)
-                    p.shape_err = sd / math.sqrt(len(p.shapes)) if sd else None
+                p.shape_err = sd / math.sqrt(len(p.shapes)) if sd else None
 
     def shape_test(self, ad):
         """(chi^2, dof, p, lowest, highest) of the shape ratios of the measured points of

@@ -26,14 +26,7 @@ import sys
 import tempfile
 import time
 
-FAILS = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        FAILS.append(what)
-    return cond
+from pycheck import FAILS, check  # the helper beside this script
 
 
 def rows(path):

@@ -7,7 +7,8 @@ ln 10 / ln 2, a stretched exponential (ln 10 / ln 2)^(1/beta), a rescaled omega_
 ratio, a common prefactor q the ratio of ln(q/0.1) to ln(q/0.5); a table that never reaches
 0.1 none. Then a campaign directory of synthetic packings: curves that differ only by
 their omega_s scale pass the report's test of equal shape (p near 1), a point with a
-fatter tail fails it, and the report prints the table.
+fatter tail fails it, the report prints the table, and a table with a value that is not a
+number stops the report with the file and row named and nothing written.
 
 Run by ctest (label 'unit'). Usage: test_campaign_report.py --source REPO
 """
@@ -19,14 +20,7 @@ import subprocess
 import sys
 import tempfile
 
-FAILS = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        FAILS.append(what)
-    return cond
+from pycheck import FAILS, check  # the helper beside this script
 
 
 GRID = [10 ** (-3 + k / 20) for k in range(81)]  # voro-analyze's default omega_s grid
@@ -103,6 +97,16 @@ def campaign_test(report, src):
         text = open(out).read() if os.path.exists(out) else ""
         check("## Shape of P_>(omega_s)" in text and "- Ad = 48: over the 2 measured points" in text,
               "the report prints the shape table and the test of Ad = 48")
+        # A table with a value that is not a number: a clear error, no report written.
+        bad = os.path.join(fatter, "runs", "ad48_mu1_s2", "pgt.csv")
+        with open(bad, "a") as f:
+            f.write("12.5,abc,0,0\n")
+        out2 = os.path.join(d, "REPORT2.md")
+        p = subprocess.run([sys.executable, os.path.join(src, "tools/campaign/report.py"), "--results-dir", fatter,
+                            "--grid", json.dumps(grid), "--out", out2], capture_output=True, text=True)
+        check(p.returncode != 0 and bad in p.stderr and "data row 82" in p.stderr and "Traceback" not in p.stderr
+              and not os.path.exists(out2),
+              f"a non-numeric P_greater: exit {p.returncode}, file and row named, no report ({p.stderr.strip()[-160:]})")
 
 
 def main():

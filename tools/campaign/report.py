@@ -16,7 +16,7 @@ import math
 import os
 import sys
 
-from campaign import atomic_write, read_csv, same  # the helpers beside this script
+from campaign import atomic_write, fail, read_csv, same  # the helpers beside this script
 
 SQRT3x2 = 2 * math.sqrt(3)
 PHI_RLP, PHI_RCP, Z_RLP, Z_RCP = 0.55, 0.64, 4.0, 6.0  # the paper's text: RLP ~ 0.55, RCP ~ 0.64
@@ -107,8 +107,18 @@ def shape_ratio(curve):
 
 
 def read_curve(path):
-    """A voro-analyze --omega-s-table file as [(omega_s, P_>), ...]."""
-    return [(float(r["omega_s"]), float(r["P_greater"])) for r in read_csv(path)[1]]
+    """A voro-analyze --omega-s-table file as [(omega_s, P_>), ...]; a missing column or a
+    value that is not a number stops the report with the file and the data row named."""
+    out = []
+    for k, r in enumerate(read_csv(path)[1], start=1):
+        try:
+            out.append((float(r["omega_s"]), float(r["P_greater"])))
+        except KeyError as e:
+            fail(f"{path}: no column {e} (expected omega_s, P_greater)")
+        except ValueError:
+            fail(f"{path}: data row {k}: omega_s '{r['omega_s']}', P_greater '{r['P_greater']}' "
+                 "(expected numbers)")
+    return out
 
 
 class Point:
@@ -178,14 +188,14 @@ class Campaign:
             if v is not None:
                 self.point(float(r["Ad"]), float(r["mu_f"])).shapes.append(v)
         for ad in self.ads:
-            pts = [self.point(ad, m) for m in self.mus]
-            ss = sum(sum((v - sum(p.shapes) / len(p.shapes)) ** 2 for v in p.shapes) for p in pts if p.shapes)
-            dof = sum(len(p.shapes) - 1 for p in pts if p.shapes)
+            pts = [p for p in (self.point(ad, m) for m in self.mus) if p.shapes]
+            for p in pts:
+                p.shape = sum(p.shapes) / len(p.shapes)
+            ss = sum((v - p.shape) ** 2 for p in pts for v in p.shapes)
+            dof = sum(len(p.shapes) - 1 for p in pts)
             sd = math.sqrt(ss / dof) if dof > 0 else None
             for p in pts:
-                if p.shapes:
-                    p.shape = sum(p.shapes) / len(p.shapes)
-                    p.shape_err = sd / math.sqrt(len(p.shapes)) if sd else None
+                p.shape_err = sd / math.sqrt(len(p.shapes)) if sd else None
 
     def shape_test(self, ad):
         """(chi^2, dof, p, lowest, highest) of the shape ratios of the measured points of

@@ -12,9 +12,10 @@ set ylabel '{/Symbol w}'
 plot 'swm.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'Song et al. 2008', \
      'data.dat' index 0 using 4:6 with points pt 7 lc 1 title 'Ad = 0.05', \
      'data.dat' index 1 using 4:6 with points pt 7 lc 2 title 'Ad = 0.96', \
-     'data.dat' index 2 using 4:6 with points pt 7 lc 3 title 'Ad = 8', \
-     'data.dat' index 3 using 4:6 with points pt 7 lc 4 title 'Ad = 16', \
-     'data.dat' index 4 using 4:6 with points pt 7 lc 5 title 'Ad = 48', \
+     'data.dat' index 2 using 4:6 with points pt 7 lc 3 title 'Ad = 2.4', \
+     'data.dat' index 3 using 4:6 with points pt 7 lc 4 title 'Ad = 8', \
+     'data.dat' index 4 using 4:6 with points pt 7 lc 5 title 'Ad = 16', \
+     'data.dat' index 5 using 4:6 with points pt 7 lc 6 title 'Ad = 48', \
      'eos.dat' index 0 using 1:2 with lines dt 2 lc 1 title 'EOS Ad=0.05', \
      'eos.dat' index 1 using 1:2 with lines dt 2 lc 2 title 'EOS Ad=0.96', \
      'eos.dat' index 2 using 1:2 with lines dt 2 lc 3 title 'EOS Ad=8', \

@@ -1,4 +1,4 @@
-# collapse of P_>(omega_s) at Ad=48 (paper's collapse)
+# collapse of P_>(omega_s) at Ad=16 (paper's collapse)
 # Written by fit-eos --plot; data files are beside this script.
 # Render: gnuplot fig3_collapse_4.gp  (makes fig3_collapse_4.png and fig3_collapse_4.svg)
 if (!exists("out")) out = "fig3_collapse_4"
@@ -10,14 +10,14 @@ set logscale y
 set xlabel '{/Symbol w}_s Z^{/Symbol g}'
 set ylabel 'P_>({/Symbol w}_s)'
 set yrange [1e-3:1.2]
-plot 'collapse_4_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit, Ad=48', \
-     'collapse_4.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 6.35', \
-     'collapse_4.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 6.214', \
-     'collapse_4.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 5.08', \
-     'collapse_4.dat' index 3 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 4 title 'Z = 3.015', \
-     'collapse_4.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 5 title 'Z = 2.723', \
-     'collapse_4.dat' index 5 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 6 title 'Z = 2.624', \
-     'collapse_4.dat' index 6 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 7 title 'Z = 2.663'
+plot 'collapse_4_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit, Ad=16', \
+     'collapse_4.dat' index 0 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 1 title 'Z = 6.309', \
+     'collapse_4.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 6.188', \
+     'collapse_4.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 5.529', \
+     'collapse_4.dat' index 3 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 4 title 'Z = 3.77', \
+     'collapse_4.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 5 title 'Z = 3.072', \
+     'collapse_4.dat' index 5 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 6 title 'Z = 3.048', \
+     'collapse_4.dat' index 6 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 7 title 'Z = 3.053'
 set terminal svg size 900,600 enhanced
 set output out.'.svg'
 replot

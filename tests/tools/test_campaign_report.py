@@ -1,6 +1,12 @@
 #!/usr/bin/env python3
-"""Known-answer tests of the campaign report's shape of P_>(omega_s) (tools/campaign/report.py).
+"""Known-answer tests of the campaign report's statistics (tools/campaign/report.py, campaign.py).
 
+The pooled seed spread first: the F distribution's tail against closed forms, the pool of
+equal spreads exact, a point with a ten times larger spread left out (with its own spread
+kept) and a smaller one kept in, the rate at which normal noise alone leaves a point out
+at most the test's level, and the merge's rows carrying the pooled or the own error.
+
+Then the shape of P_>(omega_s).
 The ratio x_0.1/x_0.5 (x_P: where P_> falls to P) of analytic curves tabulated on the
 grid voro-analyze writes (0.001 to 10, 20 points per decade): an exponential gives
 ln 10 / ln 2, a stretched exponential (ln 10 / ln 2)^(1/beta), a rescaled omega_s the same
@@ -16,6 +22,8 @@ import argparse
 import json
 import math
 import os
+import random
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -28,6 +36,55 @@ GRID = [10 ** (-3 + k / 20) for k in range(81)]  # voro-analyze's default omega_
 
 def table(f, scale=1.0):
     return [(x, f(x / scale)) for x in GRID]
+
+
+def spread_pooling(campaign):
+    for d2 in (2, 7, 30):
+        for f in (0.2, 1.0, 6.0):
+            got, want = campaign.f_sf(f, 2, d2), (1 + 2 * f / d2) ** (-d2 / 2)
+            check(abs(got - want) < 1e-12, f"P(F(2,{d2}) > {f}) = {got:.12g}, closed form {want:.12g}")
+    for d in (1, 2, 5, 40):
+        got = campaign.f_sf(1.0, d, d)
+        check(abs(got - 0.5) < 1e-12, f"P(F({d},{d}) > 1) = {got:.12g} = 1/2 (the median)")
+    for a, b, x in ((1.0, 4.5, 0.3), (2.5, 1.0, 0.8), (0.5, 0.5, 0.25)):
+        want = {1.0: lambda: 1 - (1 - x) ** b}.get(a, lambda: x ** a if b == 1.0 else
+                                                    2 / math.pi * math.asin(math.sqrt(x)))()
+        got = campaign.beta_reg(a, b, x)
+        check(abs(got - want) < 1e-12, f"I_{x}({a}, {b}) = {got:.12g}, closed form {want:.12g}")
+
+    base = [[m - 0.01, m, m + 0.01] for m in (0.55, 0.58, 0.60, 0.61, 0.62, 0.63, 0.64)]
+    sd, dof, own = campaign.pool_spreads(base)
+    check(abs(sd - 0.01) < 1e-12 and dof == 14 and own == [None] * 7,
+          f"seven equal spreads: pooled sd {sd:.6g} = 0.01 over {dof} d.o.f., none left out")
+    wide = base[:6] + [[0.54, 0.64, 0.74]]
+    sd, dof, own = campaign.pool_spreads(wide)
+    check(abs(sd - 0.01) < 1e-12 and dof == 12 and abs(own[6] - 0.1) < 1e-12 and own[:6] == [None] * 6,
+          f"one point ten times wider: left out with its own sd {own[6]}, the rest pooled ({sd:.6g}, {dof} d.o.f.)")
+    narrow = base[:6] + [[0.639, 0.640, 0.641]]
+    sd, dof, own = campaign.pool_spreads(narrow)
+    check(own == [None] * 7 and dof == 14, "a ten times narrower point stays in the pool (only larger spreads leave)")
+    sd, dof, own = campaign.pool_spreads([[0.6], [0.62, 0.64]])
+    check(abs(sd - 2 ** -0.5 * 0.02) < 1e-12 and dof == 1 and own == [None, None],
+          "a point with one seed has no spread of its own and takes the pool's")
+
+    rng, trials, out = random.Random(11), 2000, 0
+    for _ in range(trials):
+        g = [[rng.gauss(0, 1) for _ in range(3)] for _ in range(7)]
+        out += any(o is not None for o in campaign.pool_spreads(g)[2])
+    rate = out / trials
+    check(0.03 < rate <= 0.06, f"normal noise, 7 points x 3 seeds: a point left out in {rate:.3f} of "
+          f"{trials} trials (level {campaign.SPREAD_ALPHA}; 2 s.e. of 2000 trials: 0.01)")
+
+    rows = [{"Ad": "0.05", "mu_f": f"{mu:g}", "omega": f"{1 / x - 1!r}", "Z": "6.0", "Z_err": "0.01"}
+            for mu, xs in ((1e-5, (0.65, 0.675, 0.69)), (1e-3, (0.62, 0.625, 0.63)), (0.1, (0.622, 0.625, 0.628)),
+                           (1.0, (0.61, 0.615, 0.619))) for x in xs]
+    campaign.add_seed_errors(rows)
+    phi_err = {r["mu_f"]: float(r["phi_err"]) for r in rows}
+    own = statistics.stdev([0.65, 0.675, 0.69])
+    rest = campaign.pool_spreads([[0.62, 0.625, 0.63], [0.622, 0.625, 0.628], [0.61, 0.615, 0.619]])[0]
+    check(abs(phi_err["1e-05"] - own) < 1e-9 and all(abs(phi_err[m] - rest) < 1e-9 for m in ("0.001", "0.1", "1")),
+          f"merge: the wide point's rows carry its own phi error {phi_err['1e-05']:.4g}, the others the pool "
+          f"of the rest {phi_err['0.1']:.4g}")
 
 
 def known_answers(report):
@@ -114,7 +171,9 @@ def main():
     a.add_argument("--source", required=True)
     args = a.parse_args()
     sys.path.insert(0, os.path.join(args.source, "tools/campaign"))
+    import campaign
     import report
+    spread_pooling(campaign)
     known_answers(report)
     campaign_test(report, args.source)
     print(f"{len(FAILS)} failure(s)")

@@ -310,40 +310,108 @@ def mean_curve(curves, n_used):
     return out
 
 
+def beta_reg(a, b, x):
+    """The regularised incomplete beta function I_x(a, b), by its continued fraction
+    (Lentz's method) on the side of x where it converges fast."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    if x > (a + 1.0) / (a + b + 2.0):
+        return 1.0 - beta_reg(b, a, 1.0 - x)
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
+                     + a * math.log(x) + b * math.log1p(-x)) / a
+    tiny = 1e-300
+    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 1000):
+        for num in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                    -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
+            d = 1.0 + num * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + num / c
+            c = c if abs(c) > tiny else tiny
+            h *= c * d
+        if abs(c * d - 1.0) < 1e-15:
+            break
+    return front * h
+
+
+def f_sf(f, d1, d2):
+    """P(F > f) for Fisher's F with (d1, d2) degrees of freedom."""
+    return 1.0 if f <= 0 else beta_reg(d2 / 2.0, d1 / 2.0, d2 / (d2 + d1 * f))
+
+
+SPREAD_ALPHA = 0.05  # level of the test that keeps a point's spread out of its Ad's pool
+
+
+def pool_spreads(groups, alpha=SPREAD_ALPHA):
+    """The seed-to-seed standard deviation pooled over groups (one list of values per grid
+    point), leaving out the points whose spread is larger than the others'.
+
+    s^2 = sum (x - mean of its point)^2 / sum (n_point - 1) over the points kept. A point
+    leaves the pool when its variance is too large for the pool of the others: the F test
+    of s_i^2 / s_rest^2 with (n_i - 1, dof_rest) degrees of freedom, one-sided, Bonferroni
+    over the points tested (k p_min < alpha), repeated on the rest while it rejects (a
+    Cochran-type test of one outlying variance). Only larger spreads leave: a smaller one
+    takes the pooled value. Returns (sd or None, dof, own), own[i] the standard deviation
+    of group i when it left the pool, else None."""
+    ss = [sum((x - sum(g) / len(g)) ** 2 for x in g) if len(g) > 1 else 0.0 for g in groups]
+    nu = [len(g) - 1 for g in groups]
+    kept = [i for i, n in enumerate(nu) if n > 0]
+    own = [None] * len(groups)
+    while len(kept) > 1:
+        tests = []
+        for i in kept:
+            ss_r, nu_r = sum(ss[j] for j in kept if j != i), sum(nu[j] for j in kept if j != i)
+            if ss_r > 0:
+                p = f_sf((ss[i] / nu[i]) / (ss_r / nu_r), nu[i], nu_r)
+            else:
+                p = 0.0 if ss[i] > 0 else 1.0
+            tests.append((p, i))
+        p, i = min(tests)
+        if p * len(kept) >= alpha:
+            break
+        kept.remove(i)
+        own[i] = math.sqrt(ss[i] / nu[i])
+    dof = sum(nu[i] for i in kept)
+    return (math.sqrt(sum(ss[i] for i in kept) / dof) if dof > 0 else None), dof, own
+
+
 def add_seed_errors(at_rest):
     """Gives every packing at rest the error of one packing about its grid point's mean.
 
     Three seeds give a standard deviation with 2 degrees of freedom: too noisy for a test
     at 2 standard errors. The variance about the grid-point means is therefore pooled
     over the grid points of each Ad (with 3 seeds at 7 mu_f: 14 degrees of freedom),
-    s^2 = sum (x - mean of its point)^2 / sum (n_point - 1). fit-eos takes the error of a
-    point's mean as the larger of sqrt(sum err^2)/n = s/sqrt(n) and the point's own
-    spread, so a point that scatters more than its Ad keeps its larger error. Rows of
-    an Ad without two seeds at any point get no error (empty). Returns notes."""
+    except for points whose spread is larger than the others' (pool_spreads: a
+    crystallising point, say): those keep their own. fit-eos takes the error of a point's
+    mean as the larger of sqrt(sum err^2)/n = s/sqrt(n) and the point's own spread, so a
+    point never gets less than its own spread. Rows of an Ad without two seeds at any
+    point get no error (empty). Returns notes."""
     by_ad, notes = {}, []
     for r in at_rest:
         by_ad.setdefault(float(r["Ad"]), {}).setdefault(float(r["mu_f"]), []).append(r)
     value = {"omega": lambda r: float(r["omega"]), "phi": lambda r: 1.0 / (1.0 + float(r["omega"])),
              "Z": lambda r: float(r["Z"])}
     for ad, points in sorted(by_ad.items()):
-        sd = {}
+        mus = sorted(points)
+        err, parts = {}, []
         for q, f in value.items():
-            ss = dof = 0
-            for rr in points.values():
-                xs = [f(r) for r in rr]
-                m = sum(xs) / len(xs)
-                ss += sum((x - m) ** 2 for x in xs)
-                dof += len(xs) - 1
-            sd[q] = math.sqrt(ss / dof) if dof > 0 else None
-        notes.append(f"Ad={ad:g}: " + (", ".join(f"{q} {sd[q]:.3g}" for q in value) + f" ({dof} d.o.f.)"
-                                       if dof > 0 else "none (one seed per point)"))
-        for rr in points.values():
-            for r in rr:
+            sd, dof, own = pool_spreads([[f(r) for r in points[m]] for m in mus])
+            err[q] = {m: (o if o is not None else sd) for m, o in zip(mus, own)}
+            if sd is not None:
+                out = [f"mu_f={m:g} ({o:.3g})" for m, o in zip(mus, own) if o is not None]
+                parts.append(f"{q} {sd:.3g} ({dof} d.o.f.)" + (f", own spread: {', '.join(out)}" if out else ""))
+        notes.append(f"Ad={ad:g}: " + ("; ".join(parts) if parts else "none (one seed per point)"))
+        for m in mus:
+            for r in points[m]:
                 r["Z_err_packing"] = r["Z_err"]
-                r["omega_err"] = "" if sd["omega"] is None else sd["omega"]
-                r["phi_err"] = "" if sd["phi"] is None else sd["phi"]
-                if sd["Z"] is not None:
-                    r["Z_err"] = max(float(r["Z_err"] or 0), sd["Z"])
+                r["omega_err"] = "" if err["omega"][m] is None else err["omega"][m]
+                r["phi_err"] = "" if err["phi"][m] is None else err["phi"][m]
+                if err["Z"][m] is not None:
+                    r["Z_err"] = max(float(r["Z_err"] or 0), err["Z"][m])
     return notes
 
 
@@ -373,7 +441,8 @@ def cmd_merge(a):
               at_rest,
               [note, "only the packings at rest: the input of fit-eos",
                "omega_err, phi_err: the seed-to-seed standard deviation of one packing, pooled over the "
-               "grid points of its Ad; Z_err: the larger of that and the packing's own (Z_err_packing)",
+               "grid points of its Ad (a point whose spread is larger than the others' at 5 % keeps its "
+               "own); Z_err: the larger of that and the packing's own (Z_err_packing)",
                "pooled standard deviations: " + "; ".join(errs)])
     # Seed-averaged P_>(omega_s) per grid point, for fit-eos --distributions.
     groups = {}

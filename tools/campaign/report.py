@@ -16,7 +16,7 @@ import math
 import os
 import sys
 
-from campaign import atomic_write, fail, read_csv, same  # the helpers beside this script
+from campaign import atomic_write, fail, pool_spreads, read_csv, same  # the helpers beside this script
 
 SQRT3x2 = 2 * math.sqrt(3)
 PHI_RLP, PHI_RCP, Z_RLP, Z_RCP = 0.55, 0.64, 4.0, 6.0  # the paper's text: RLP ~ 0.55, RCP ~ 0.64
@@ -128,8 +128,9 @@ class Point:
     mean is fit-eos's: the larger of the packings' errors combined, sqrt(sum err^2)/n,
     and the standard error of their spread, s/sqrt(n). The packings' errors are those of
     results_at_rest.csv: the seed-to-seed standard deviation pooled over the grid points
-    of the Ad (campaign.py merge), for Z at least the packing's own. One seed per point:
-    Z carries the packing's own error, phi none."""
+    of the Ad, except points whose spread is larger than the others' (campaign.py merge),
+    for Z at least the packing's own. One seed per point: Z carries the packing's own
+    error, phi none."""
 
     def __init__(self, ad, mu, rows, rest, n_seeds):
         self.ad, self.mu = ad, mu
@@ -179,7 +180,8 @@ class Campaign:
     def _shapes(self, rest):
         """The shape ratio of every packing at rest (its runs/<id>/pgt.csv), and per grid
         point their mean with the standard error s/sqrt(n), s the seed-to-seed standard
-        deviation pooled over the points of the Ad (as the other errors, campaign.py)."""
+        deviation pooled over the points of the Ad, or the point's own when larger than
+        the others' (campaign.pool_spreads, as the other errors)."""
         for r in rest:
             path = os.path.join(self.rdir, "runs", r["id"], "pgt.csv")
             if not os.path.exists(path):
@@ -189,13 +191,11 @@ class Campaign:
                 self.point(float(r["Ad"]), float(r["mu_f"])).shapes.append(v)
         for ad in self.ads:
             pts = [p for p in (self.point(ad, m) for m in self.mus) if p.shapes]
-            for p in pts:
+            sd, _, own = pool_spreads([p.shapes for p in pts])
+            for p, o in zip(pts, own):
                 p.shape = sum(p.shapes) / len(p.shapes)
-            ss = sum((v - p.shape) ** 2 for p in pts for v in p.shapes)
-            dof = sum(len(p.shapes) - 1 for p in pts)
-            sd = math.sqrt(ss / dof) if dof > 0 else None
-            for p in pts:
-                p.shape_err = sd / math.sqrt(len(p.shapes)) if sd else None
+                s = o if o is not None else sd
+                p.shape_err = s / math.sqrt(len(p.shapes)) if s else None
 
     def shape_test(self, ad):
         """(chi^2, dof, p, lowest, highest) of the shape ratios of the measured points of
@@ -755,7 +755,10 @@ def write_report(c, out, notes_path):
          "- The value of a grid point is the mean over its packings at rest; its error the standard error "
          "of that mean, s/sqrt(n), with s the seed-to-seed standard deviation pooled over the grid points "
          "of the same Ad (three seeds alone give s with 2 degrees of freedom), or the point's own spread "
-         "when larger; for Z at least the packings' own errors. fit-eos uses the same errors "
+         "when larger; a point whose spread is too large for the others' (an F test against the pool of "
+         "the rest at 5 %, Bonferroni over the points, repeated) is left out of the pool and keeps its own, "
+         "so that one crystallising point does not widen every error of its Ad (`results_at_rest.csv` "
+         "names such points); for Z at least the packings' own errors. fit-eos uses the same errors "
          "(`results_at_rest.csv`). With one seed per point, Z carries the packing's own error and phi none.",
          "- Claims over many points use a test of all of them at once (chi^2, or a binomial test of the "
          "points beyond 2 s.e.), so that one point in twenty beyond 2 s.e. by chance does not decide.",

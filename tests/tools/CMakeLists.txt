@@ -15,9 +15,10 @@ add_test(NAME campaign.tiny_grid
          COMMAND ${PACK_CAMPAIGN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign.py
                  --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(campaign.tiny_grid PROPERTIES LABELS "campaign" TIMEOUT 400 SKIP_RETURN_CODE 77)
-# The report's shape of P_>(omega_s): known answers on analytic curves and a synthetic campaign
+# The report's statistics: the pooled seed error and the shape of P_>(omega_s), known answers
+# on closed forms, analytic curves and synthetic campaigns
 # (standard library only; a second).
-add_test(NAME campaign.report_shape
+add_test(NAME campaign.report_statistics
          COMMAND ${PACK_CAMPAIGN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_report.py
                  --source ${CMAKE_SOURCE_DIR})
-set_tests_properties(campaign.report_shape PROPERTIES LABELS "unit" TIMEOUT 60)
+set_tests_properties(campaign.report_statistics PROPERTIES LABELS "unit" TIMEOUT 60)

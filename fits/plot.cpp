@@ -181,8 +181,15 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
   std::ostringstream e;
   e << "# Z omega phi ; EOS omega = C Z^-gamma per Ad (block i = i-th usable EOS fit)\n";
   std::vector<std::string> eos_titles;
+  // The line's colour is its Ad group's, so that it matches the points when some Ad has
+  // no usable EOS fit (too few points).
+  std::vector<std::size_t> eos_colour;
   for (const auto& r : rep.eos) {
     if (!r.usable) continue;
+    const auto it = std::find_if(groups.begin(), groups.end(),
+                                 [&](const AdGroup& g) { return same_value(g.ad, r.group_ad); });
+    if (it == groups.end()) continue;  // a fit of an Ad the data do not hold: not drawn
+    eos_colour.push_back(static_cast<std::size_t>(it - groups.begin()) + 1);
     e << "# " << r.group << "\n";
     for (int i = 0; i <= 100; ++i) {
       const double z = 1.5 + 5.0 * i / 100.0;
@@ -224,7 +231,7 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
         << g + 1 << " title '" << ad_label(groups[g].ad) << "'";
     for (std::size_t i = 0; i < eos_titles.size(); ++i)
       s << ", \\\n     'eos.dat' index " << i << " using 1:" << ecol << " with lines dt 2 lc "
-        << i + 1 << " title 'EOS " << eos_titles[i] << "'";
+        << eos_colour[i] << " title 'EOS " << eos_titles[i] << "'";
     if (!loglog)
       s << ", \\\n     'states.dat' using 2:3:1 with labels point pt 4 ps 2 offset 1.5,0.8 "
            "notitle";

@@ -128,6 +128,30 @@ TEST(Plot, ScriptsAndDataWrittenAndRendered) {
   }
 }
 
+TEST(Plot, EosLineTakesTheColourOfItsAdsPoints) {
+  // An Ad with a single point has no EOS fit; the lines of the Ads after it must keep
+  // their own points' colour (they once took the next colour in the list of lines).
+  Dataset d = sample(4);
+  DataPoint lone = d.points.front();
+  lone.ad = 2.4;
+  lone.where = "lone point";
+  d.points.push_back(lone);
+  FitReport rep = run_fits(d, {}, DriverOptions{});
+  const std::string dir = tmp("plots_colour");
+  write_plots(dir, d, rep, nullptr, false, false);
+  const std::string gp = slurp(dir + "/fig2a_phase.gp");
+  auto colour_of = [&](const std::string& title) {
+    const auto t = gp.find("title '" + title + "'");
+    if (t == std::string::npos) return std::string("missing");
+    const auto lc = gp.rfind(" lc ", t);
+    return gp.substr(lc + 4, gp.find(' ', lc + 4) - lc - 4);
+  };
+  EXPECT_EQ(colour_of("EOS Ad=2.4"), "missing");
+  for (const char* ad : {"0.05", "0.96", "8", "48"})
+    EXPECT_EQ(colour_of(std::string("EOS Ad=") + ad), colour_of(std::string("Ad = ") + ad)) << ad;
+  EXPECT_EQ(colour_of("Ad = 48"), "5");
+}
+
 TEST(TwoStep, CarriedCovarianceIsTheFiniteDifferenceSandwich) {
   // Known answer for carry_k_uncertainty: perturb each Z_i, refit both steps (k from the
   // least adhesive group, then g with that k held), and build Cov = L V L^T from the

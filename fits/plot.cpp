@@ -180,16 +180,18 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
   // Phase diagram and EOS lines (2a, 2b).
   std::ostringstream e;
   e << "# Z omega phi ; EOS omega = C Z^-gamma per Ad (block i = i-th usable EOS fit)\n";
-  std::vector<std::string> eos_titles;
-  // The line's colour is its Ad group's, so that it matches the points when some Ad has
-  // no usable EOS fit (too few points).
-  std::vector<std::size_t> eos_colour;
+  // One line per usable fit: its title and its Ad group's colour, so that it matches the
+  // points when some Ad has no usable EOS fit (too few points).
+  struct EosLine {
+    std::string title;
+    std::size_t colour;
+  };
+  std::vector<EosLine> eos_lines;
   for (const auto& r : rep.eos) {
     if (!r.usable) continue;
     const auto it = std::find_if(groups.begin(), groups.end(),
                                  [&](const AdGroup& g) { return same_value(g.ad, r.group_ad); });
     if (it == groups.end()) continue;  // a fit of an Ad the data do not hold: not drawn
-    eos_colour.push_back(static_cast<std::size_t>(it - groups.begin()) + 1);
     e << "# " << r.group << "\n";
     for (int i = 0; i <= 100; ++i) {
       const double z = 1.5 + 5.0 * i / 100.0;
@@ -197,7 +199,7 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
       e << num(z) << " " << num(om) << " " << num(1.0 / (1.0 + om)) << "\n";
     }
     e << "\n\n";
-    eos_titles.push_back(r.group);
+    eos_lines.push_back({r.group, static_cast<std::size_t>(it - groups.begin()) + 1});
   }
   w.put("eos.dat", e.str());
   std::ostringstream sw;
@@ -229,9 +231,9 @@ std::vector<std::string> write_plots(const std::string& dir, const Dataset& data
     for (std::size_t g = 0; g < groups.size(); ++g)
       s << ", \\\n     'data.dat' index " << g << " using 4:" << ycol << " with points pt 7 lc "
         << g + 1 << " title '" << ad_label(groups[g].ad) << "'";
-    for (std::size_t i = 0; i < eos_titles.size(); ++i)
+    for (std::size_t i = 0; i < eos_lines.size(); ++i)
       s << ", \\\n     'eos.dat' index " << i << " using 1:" << ecol << " with lines dt 2 lc "
-        << eos_colour[i] << " title 'EOS " << eos_titles[i] << "'";
+        << eos_lines[i].colour << " title 'EOS " << eos_lines[i].title << "'";
     if (!loglog)
       s << ", \\\n     'states.dat' using 2:3:1 with labels point pt 4 ps 2 offset 1.5,0.8 "
            "notitle";

@@ -363,7 +363,7 @@ def pool_spreads(groups, alpha=SPREAD_ALPHA):
     own = [None] * len(groups)
     while len(kept) > 1:
         tests = []
-        for i in kept:
+        for i in kept:  # summed afresh, not total minus own: no round-off where the rest is 0
             ss_r, nu_r = sum(ss[j] for j in kept if j != i), sum(nu[j] for j in kept if j != i)
             if ss_r > 0:
                 p = f_sf((ss[i] / nu[i]) / (ss_r / nu_r), nu[i], nu_r)
@@ -441,8 +441,9 @@ def cmd_merge(a):
               at_rest,
               [note, "only the packings at rest: the input of fit-eos",
                "omega_err, phi_err: the seed-to-seed standard deviation of one packing, pooled over the "
-               "grid points of its Ad (a point whose spread is larger than the others' at 5 % keeps its "
-               "own); Z_err: the larger of that and the packing's own (Z_err_packing)",
+               "grid points of its Ad (a point whose spread is larger than the others' at "
+               f"{100 * SPREAD_ALPHA:g} % keeps its own); Z_err: the larger of that and the packing's "
+               "own (Z_err_packing)",
                "pooled standard deviations: " + "; ".join(errs)])
     # Seed-averaged P_>(omega_s) per grid point, for fit-eos --distributions.
     groups = {}

@@ -16,7 +16,7 @@ import math
 import os
 import sys
 
-from campaign import atomic_write, fail, pool_spreads, read_csv, same  # the helpers beside this script
+from campaign import SPREAD_ALPHA, atomic_write, fail, pool_spreads, read_csv, same  # the helpers beside this script
 
 SQRT3x2 = 2 * math.sqrt(3)
 PHI_RLP, PHI_RCP, Z_RLP, Z_RCP = 0.55, 0.64, 4.0, 6.0  # the paper's text: RLP ~ 0.55, RCP ~ 0.64
@@ -756,7 +756,7 @@ def write_report(c, out, notes_path):
          "of that mean, s/sqrt(n), with s the seed-to-seed standard deviation pooled over the grid points "
          "of the same Ad (three seeds alone give s with 2 degrees of freedom), or the point's own spread "
          "when larger; a point whose spread is too large for the others' (an F test against the pool of "
-         "the rest at 5 %, Bonferroni over the points, repeated) is left out of the pool and keeps its own, "
+         f"the rest at {100 * SPREAD_ALPHA:g} %, Bonferroni over the points, repeated) is left out of the pool and keeps its own, "
          "so that one crystallising point does not widen every error of its Ad (`results_at_rest.csv` "
          "names such points); for Z at least the packings' own errors. fit-eos uses the same errors "
          "(`results_at_rest.csv`). With one seed per point, Z carries the packing's own error and phi none.",

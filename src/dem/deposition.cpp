@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
@@ -316,6 +318,7 @@ Snapshot Deposition::snapshot() const {
   s.set_meta("frozen_at_end", static_cast<double>(e.frozen_count()));
   s.set_meta("pile_sleeps", static_cast<double>(sleeps_));
   s.set_meta("pile_sleep_steps", static_cast<double>(slept_steps_));
+  if (!stop_rule_changes_.empty()) s.set_meta("stop_rule_changed", stop_rule_changes_);
   // The engine sets every ContactFlag itself, so analyses may trust the flags instead of
   // recomputing thresholds (and learn the rolling/twisting fractions).
   s.set_meta("contact_flags", std::string("present"));
@@ -325,6 +328,25 @@ Snapshot Deposition::snapshot() const {
 
 namespace {
 constexpr char kSleepTag[8] = {'p', 'i', 'l', 'e', 's', 'l', 'p', '1'};
+constexpr char kStopRuleTag[8] = {'s', 't', 'o', 'p', 'r', 'u', 'l', '1'};
+
+// The inputs that decide only when a run counts as at rest: a checkpoint resumes under
+// other values of them (src/dem/README.md, "The deposition protocol").
+constexpr std::string_view kStopRuleKeys[] = {"rest_speed", "rest_energy", "rest_window"};
+
+bool is_stop_rule_key(const std::string& k) {
+  return std::find(std::begin(kStopRuleKeys), std::end(kStopRuleKeys), k) != std::end(kStopRuleKeys);
+}
+
+std::map<std::string, std::string> signature_entries(const std::string& sig) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(sig);
+  for (std::string line; std::getline(in, line);) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  return m;
+}
 
 std::string config_signature(const DemConfig& c, const Derived& d, bool with_sleep = true) {
   std::string sig;
@@ -359,6 +381,11 @@ void Deposition::save_checkpoint(const std::string& path) const {
   o.write(kSleepTag, sizeof kSleepTag);
   o.write(reinterpret_cast<const char*>(&sleeps_), sizeof sleeps_);
   o.write(reinterpret_cast<const char*>(&slept_steps_), sizeof slept_steps_);
+  // Second trailer (absent before stop rules could change on resume): their history.
+  o.write(kStopRuleTag, sizeof kStopRuleTag);
+  const std::uint64_t hl = stop_rule_changes_.size();
+  o.write(reinterpret_cast<const char*>(&hl), sizeof hl);
+  o.write(stop_rule_changes_.data(), static_cast<std::streamsize>(hl));
   f.commit();
 }
 
@@ -370,11 +397,26 @@ void Deposition::resume(const std::string& path) {
   if (!in || len > (1u << 24)) throw InputError(path + ": not a dem-pack checkpoint");
   std::string sig(len, '\0');
   in.read(sig.data(), static_cast<std::streamsize>(len));
-  // A checkpoint from before the sleeping pile existed continues under this run's choice.
-  if (sig != config_signature(config_, derived_) &&
-      (sig.find("pile_sleep=") != std::string::npos || sig != config_signature(config_, derived_, false)))
-    throw InputError(path + ": checkpoint was written with different inputs (compare its "
-                     "metadata with this run's options)");
+  // Every input must match but the stop rule's limits. A checkpoint from before the
+  // sleeping pile existed continues under this run's choice.
+  const auto was = signature_entries(sig);
+  auto now = signature_entries(config_signature(config_, derived_));
+  if (!was.count("pile_sleep")) now.erase("pile_sleep");
+  std::string changed, differ;
+  for (const auto& [k, v] : now) {
+    const auto it = was.find(k);
+    const std::string old = it == was.end() ? "(absent)" : it->second;
+    if (old == v) continue;
+    if (is_stop_rule_key(k) && it != was.end())
+      changed += (changed.empty() ? "" : ", ") + k + " " + old + " -> " + v;
+    else
+      differ += (differ.empty() ? "" : ", ") + k + " " + old + " (checkpoint) against " + v;
+  }
+  for (const auto& [k, v] : was)
+    if (!now.count(k) && k != "pile_sleep") differ += (differ.empty() ? "" : ", ") + k + " only in the checkpoint";
+  if (!differ.empty())
+    throw InputError(path + ": checkpoint was written with different inputs: " + differ +
+                     " (only --rest-speed, --rest-energy and --rest-window may change on resume)");
   in.read(reinterpret_cast<char*>(&inserted_), sizeof inserted_);
   in.read(reinterpret_cast<char*>(&deferred_), sizeof deferred_);
   int st = 0;
@@ -402,6 +444,28 @@ void Deposition::resume(const std::string& path) {
     in.read(reinterpret_cast<char*>(&sleeps_), sizeof sleeps_);
     in.read(reinterpret_cast<char*>(&slept_steps_), sizeof slept_steps_);
     if (!in) throw InputError(path + ": checkpoint truncated (trailer)");
+  }
+  stop_rule_changes_.clear();
+  if (in.read(tag, sizeof tag)) {
+    if (std::memcmp(tag, kStopRuleTag, sizeof tag) != 0) throw InputError(path + ": checkpoint corrupt (trailer)");
+    std::uint64_t hl = 0;
+    in.read(reinterpret_cast<char*>(&hl), sizeof hl);
+    if (!in || hl > (1u << 20)) throw InputError(path + ": checkpoint corrupt (stop-rule trailer)");
+    stop_rule_changes_.resize(hl);
+    in.read(stop_rule_changes_.data(), static_cast<std::streamsize>(hl));
+    if (!in) throw InputError(path + ": checkpoint truncated (stop-rule trailer)");
+  }
+  if (!changed.empty()) {
+    // The run goes on under the new rule from here: a packing found at rest (or stalled)
+    // by the old limits is checked again, and the stall clock restarts, since distances
+    // to rest under the old limits are not comparable with the new ones.
+    const std::string at = "at step " + std::to_string(engine_->steps()) + ": " + changed;
+    stop_rule_changes_ += (stop_rule_changes_.empty() ? "" : "; ") + at;
+    last_stop_rule_change_ = changed;
+    if (status_ == StopReason::AtRest || status_ == StopReason::Stalled) status_ = StopReason::Running;
+    network_rest_ = false;
+    best_distance_ = INFINITY;
+    best_time_ = engine_->time();
   }
 }
 

@@ -89,8 +89,14 @@ class Deposition {
 
   /// Checkpoint of the complete run (engine + protocol counters); resume() continues it
   /// bit-identically. The config must match (checked by its metadata text).
+  /// The stop rule's limits (rest_speed, rest_energy, rest_window) may differ: the run
+  /// then continues under the new ones, a run found at rest or stalled by the old ones is
+  /// checked again, and the snapshot's `stop_rule_changed` records every such change.
   void save_checkpoint(const std::string& path) const;
   void resume(const std::string& path);
+  /// What the last resume() changed in the stop rule ("rest_speed 0.001 -> 1e-06, ..."),
+  /// "" if nothing.
+  const std::string& stop_rule_change() const { return last_stop_rule_change_; }
 
  private:
   void try_insert();
@@ -144,6 +150,8 @@ class Deposition {
   std::vector<std::uint8_t> network_pile_;  // held_by_floor() of that check, when quiet
   std::int64_t sleeps_ = 0;         // times the pile fell asleep
   std::int64_t slept_steps_ = 0;    // steps during which it slept
+  std::string stop_rule_changes_;   // every change of the stop rule's limits on resume
+  std::string last_stop_rule_change_;  // the one made by this object's resume(), "" if none
 };
 
 }  // namespace pack::dem

@@ -489,7 +489,8 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
     ASSERT_NE(at, std::string::npos);
     sig.erase(at, line.size());
     std::string rest = bytes.substr(sizeof len + len);
-    rest.resize(rest.size() - 24);  // the trailer: tag and two counters
+    // The trailers: tag and two counters, then the stop-rule tag and an empty history.
+    rest.resize(rest.size() - 24 - 16);
     const std::uint64_t len2 = sig.size();
     std::ofstream out(dir + "/old.ck", std::ios::binary);
     out.write(reinterpret_cast<const char*>(&len2), sizeof len2);
@@ -528,6 +529,71 @@ TEST(Deposition, StopsAtRestAndSaysWhich) {
   EXPECT_EQ(run.snapshot().metadata.at("stiffness_reduction"), "1000");
   EXPECT_EQ(run.snapshot().metadata.at("stop_reason"), "at rest");
   for (const auto& p : run.engine().positions()) EXPECT_GT(p[2], 0);
+}
+
+TEST(Deposition, APackingAtRestContinuesUnderAStricterStopRule) {
+  // The scene of StopsAtRestAndSaysWhich, stopped by the default speed rule and checkpointed.
+  const std::string dir = tmpdir("stricter");
+  DemConfig c = small(6);
+  c.ad = 40.0;
+  c.restitution = 0.1;
+  c.height_radii = 6;
+  c.interval = 5e-6;
+  c.check_every = 500;
+  c.max_steps = 2000000;
+  c.rest_window = 0;
+  Deposition run(c);
+  ASSERT_EQ(run.run([](const Deposition&) {}), StopReason::AtRest);
+  run.save_checkpoint(dir + "/rest.ck");
+  const std::int64_t s0 = run.engine().steps();
+
+  // Under the same rule it stays where it was.
+  Deposition same(c);
+  same.resume(dir + "/rest.ck");
+  EXPECT_EQ(same.status(), StopReason::AtRest);
+  EXPECT_TRUE(same.stop_rule_change().empty());
+  EXPECT_EQ(same.snapshot().metadata.count("stop_rule_changed"), 0u);
+
+  // Under limits 100x (speed) and 10^4x (energy) lower it goes on to them.
+  DemConfig strict = c;
+  strict.rest_speed = c.rest_speed * 1e-2;
+  strict.rest_energy = c.rest_energy * 1e-4;
+  Deposition more(strict);
+  more.resume(dir + "/rest.ck");
+  EXPECT_EQ(more.status(), StopReason::Running);
+  EXPECT_NE(more.stop_rule_change().find("rest_speed 0.001 -> 1e-05"), std::string::npos)
+      << more.stop_rule_change();
+  EXPECT_NE(more.stop_rule_change().find("rest_energy"), std::string::npos);
+  const double v_before = run.engine().energy().max_speed;
+  EXPECT_GE(v_before, strict.rest_speed * c.u0);  // the old stop does not meet the new rule
+  ASSERT_EQ(more.run([](const Deposition&) {}), StopReason::AtRest);
+  EXPECT_GT(more.engine().steps(), s0);
+  EXPECT_LT(more.engine().energy().max_speed, strict.rest_speed * c.u0);
+  const auto meta = more.snapshot().metadata;
+  EXPECT_EQ(meta.at("stop_rule_changed").rfind("at step " + std::to_string(s0) + ": ", 0), 0u)
+      << meta.at("stop_rule_changed");
+  EXPECT_NE(meta.at("stop_rule_changed").find("rest_speed 0.001 -> 1e-05"), std::string::npos);
+  EXPECT_EQ(meta.at("rest_speed"), "1e-05");
+
+  // Its own checkpoint keeps the history and resumes under its rule without a change.
+  more.save_checkpoint(dir + "/strict.ck");
+  Deposition again(strict);
+  again.resume(dir + "/strict.ck");
+  EXPECT_EQ(again.status(), StopReason::AtRest);
+  EXPECT_TRUE(again.stop_rule_change().empty());
+  EXPECT_EQ(again.snapshot().metadata.at("stop_rule_changed"), meta.at("stop_rule_changed"));
+
+  // Any other input is still refused, by name.
+  DemConfig other = strict;
+  other.mu_f = 0.1;
+  Deposition o(other);
+  try {
+    o.resume(dir + "/rest.ck");
+    ADD_FAILURE() << "a checkpoint of another mu_f was accepted";
+  } catch (const pack::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mu_f"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Deposition, NetworkRuleStopsOnTheNetworkTheSpeedRuleReachesLater) {

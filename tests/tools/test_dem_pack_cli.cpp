@@ -70,6 +70,27 @@ TEST(DemPackCli, ARunStoppedBeforeRestExitsSevenAndSaysWhy) {
   fs::remove_all(dir);
 }
 
+TEST(DemPackCli, ResumeTakesAPackingAtRestToAStricterRuleAndNamesAnyOtherChange) {
+  const std::string dir = fresh_temp_dir("stricter");
+  auto r = run_command(tool_path("dem-pack") + kTiny + " -q --checkpoint " + dir + "/run.ck -o " + dir + "/p.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_command(tool_path("dem-pack") + kTiny + " -q --resume " + dir + "/run.ck --rest-speed 1e-5 --rest-energy 1e-10" +
+                  " -o " + dir + "/strict.h5 --json " + dir + "/strict.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("resumed under a changed stop rule (rest_energy 1e-06 -> 1e-10, rest_speed 0.001 -> 1e-05)"),
+            std::string::npos) << r.err;
+  const std::string js = read_text(dir + "/strict.json");
+  EXPECT_NE(js.find("\"stop_rule_changed\": \"at step "), std::string::npos) << js;
+  EXPECT_NE(js.find("\"stop_reason\": \"at rest\""), std::string::npos) << js;
+  // Another input is refused by name, and nothing is written.
+  r = run_command(tool_path("dem-pack") + " --n 20 --ad 8 --mu-f 0.2 --restitution 0.1 --height 20 --interval 2e-6 "
+                  "--seed 3 --stiffness-reduction 1000 -q --resume " + dir + "/run.ck -o " + dir + "/other.h5");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("mu_f 0.1 (checkpoint) against 0.2"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/other.h5"));
+  fs::remove_all(dir);
+}
+
 TEST(DemPackCli, ChainToVoroAnalyzeResultsRow) {
   const std::string dir = fresh_temp_dir("chain");
   auto r = run_command(tool_path("dem-pack") + kTiny + " -q -o " + dir + "/p.h5 --json " + dir + "/p.json");

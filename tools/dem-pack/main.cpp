@@ -84,7 +84,10 @@ int main(int argc, char** argv) {
       ("checkpoint", po::value<std::string>(), "checkpoint file, rewritten atomically")
       ("checkpoint-every", po::value<long long>()->default_value(0),
        "steps between checkpoints (0: only at the end)")
-      ("resume", po::value<std::string>(), "continue a run from its checkpoint (bit-identical)")
+      ("resume", po::value<std::string>(), "continue a run from its checkpoint (bit-identical); every "
+                                           "input must match but --rest-speed, --rest-energy, --rest-window "
+                                           "and the limits: a packing at rest continues under a stricter "
+                                           "stop rule")
       ("emit-lammps", po::value<std::string>(), "after the run, write DIR/in.deposit: the LAMMPS "
        "input that replays it (same simulated contact, a DMT floor, exactly this run's "
        "injections, our stop rule as a fix halt) and DIR/README.txt with every difference")
@@ -124,6 +127,8 @@ int main(int argc, char** argv) {
                  "\nExamples:\n"
                  "  dem-pack --ad 8 --mu-f 0.01 --seed 1 --out packing.h5\n"
                  "  dem-pack --ad 48 --mu-f 10 --checkpoint run.ck --checkpoint-every 200000 --out loose.h5\n"
+                 "  dem-pack --ad 48 --mu-f 10 --resume run.ck --rest-speed 1e-6 --rest-energy 1e-12 --out strict.h5\n"
+                 "                                          # the packing taken on to a stricter rest\n"
                  "  dem-pack --ad 8 --mu-f 0.1 --dry-run      # print the derived parameters only\n"
                  "  dem-pack --ad 8 --mu-f 0.1 --n 300 --dump ours.dump --emit-lammps lmp/\n"
                  "  (cd lmp && lmp -in in.deposit)          # LAMMPS replays it, stops at rest\n";
@@ -192,6 +197,9 @@ int main(int argc, char** argv) {
 
     Deposition run(cfg);
     if (vm.count("resume")) run.resume(vm["resume"].as<std::string>());
+    if (!run.stop_rule_change().empty())
+      std::fprintf(stderr, "dem-pack: resumed under a changed stop rule (%s): the run goes on until that rule holds\n",
+                   run.stop_rule_change().c_str());
     const std::string ck = vm.count("checkpoint") ? vm["checkpoint"].as<std::string>() : "";
     Progress bar("dem-pack", static_cast<double>(cfg.n), !quiet);
     const auto t0 = std::chrono::steady_clock::now();

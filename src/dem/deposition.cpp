@@ -348,12 +348,12 @@ std::map<std::string, std::string> signature_entries(const std::string& sig) {
   return m;
 }
 
-std::string config_signature(const DemConfig& c, const Derived& d, bool with_sleep = true) {
+std::string config_signature(const DemConfig& c, const Derived& d) {
   std::string sig;
   // The step itself is compared (dt), not how it was chosen: a run of the fixed 0.1 t_R
   // resumes under --dt-rayleigh 0.1.
   for (const auto& [k, v] : run_metadata(c, d))
-    if ((with_sleep || k != "pile_sleep") && k != "dt_rule" && k != "dt_error") sig += k + "=" + v + "\n";
+    if (k != "dt_rule" && k != "dt_error") sig += k + "=" + v + "\n";
   return sig;
 }
 }  // namespace

@@ -88,10 +88,10 @@ class Deposition {
   Snapshot snapshot() const;
 
   /// Checkpoint of the complete run (engine + protocol counters); resume() continues it
-  /// bit-identically. The config must match (checked by its metadata text).
-  /// The stop rule's limits (rest_speed, rest_energy, rest_window) may differ: the run
-  /// then continues under the new ones, a run found at rest or stalled by the old ones is
-  /// checked again, and the snapshot's `stop_rule_changed` records every such change.
+  /// bit-identically. The config must match (checked by its metadata text), except the
+  /// stop rule's limits (rest_speed, rest_energy, rest_window): with other ones the run
+  /// continues under them, a run found at rest or stalled by the old ones is checked
+  /// again, and the snapshot's `stop_rule_changed` records every such change.
   void save_checkpoint(const std::string& path) const;
   void resume(const std::string& path);
   /// What the last resume() changed in the stop rule ("rest_speed 0.001 -> 1e-06, ..."),

@@ -508,18 +508,25 @@ TEST(Deposition, SleepingPileKeepsItsStateAndWakesBeforeAnyContact) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Deposition, StopsAtRestAndSaysWhich) {
-  // Few spheres, strong adhesion and strong damping: they stick and come to rest quickly.
-  // (With e = 0.7 they bounce off the floor: the rebound speed 0.7 U0 exceeds the JKR
-  // critical sticking speed at this a0.)
+namespace {
+// Few spheres, strong adhesion and strong damping: they stick and come to rest quickly,
+// by the speed rule alone. (With e = 0.7 they bounce off the floor: the rebound speed
+// 0.7 U0 exceeds the JKR critical sticking speed at this a0.)
+DemConfig quick_rest_scene(std::int64_t max_steps) {
   DemConfig c = small(6);
   c.ad = 40.0;
   c.restitution = 0.1;
   c.height_radii = 6;
   c.interval = 5e-6;
   c.check_every = 500;
-  c.max_steps = 400000;
+  c.max_steps = max_steps;
   c.rest_window = 0;  // the speed rule alone
+  return c;
+}
+}  // namespace
+
+TEST(Deposition, StopsAtRestAndSaysWhich) {
+  const DemConfig c = quick_rest_scene(400000);
   Deposition run(c);
   const StopReason r = run.run([](const Deposition&) {});
   EXPECT_EQ(r, StopReason::AtRest) << stop_reason_name(r);
@@ -534,14 +541,7 @@ TEST(Deposition, StopsAtRestAndSaysWhich) {
 TEST(Deposition, APackingAtRestContinuesUnderAStricterStopRule) {
   // The scene of StopsAtRestAndSaysWhich, stopped by the default speed rule and checkpointed.
   const std::string dir = tmpdir("stricter");
-  DemConfig c = small(6);
-  c.ad = 40.0;
-  c.restitution = 0.1;
-  c.height_radii = 6;
-  c.interval = 5e-6;
-  c.check_every = 500;
-  c.max_steps = 2000000;
-  c.rest_window = 0;
+  const DemConfig c = quick_rest_scene(2000000);
   Deposition run(c);
   ASSERT_EQ(run.run([](const Deposition&) {}), StopReason::AtRest);
   run.save_checkpoint(dir + "/rest.ck");

@@ -79,20 +79,37 @@ BondOrder bond_order(const Snapshot& s, const std::vector<char>& region, const B
       ++b.solid_bonds[p.i];
       ++b.solid_bonds[p.j];
     }
-  double sum = 0;
-  std::int64_t xtal = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    b.crystalline[i] = b.solid_bonds[i] >= opt.solid_bonds ? 1 : 0;
-    if (!region.empty() && !region[i]) continue;
-    ++b.n_used;
-    sum += b.q6[i];
-    xtal += b.crystalline[i];
-  }
-  if (b.n_used > 0) {
-    b.q6_mean = sum / static_cast<double>(b.n_used);
-    b.crystalline_fraction = static_cast<double>(xtal) / static_cast<double>(b.n_used);
-  }
+  for (std::size_t i = 0; i < n; ++i) b.crystalline[i] = b.solid_bonds[i] >= opt.solid_bonds ? 1 : 0;
+  std::vector<int> group(n, 0);
+  if (!region.empty())
+    for (std::size_t i = 0; i < n; ++i) group[i] = region[i] ? 0 : -1;
+  const OrderMeans m = order_means_by_group(b, group, 1)[0];
+  b.q6_mean = m.q6_mean;
+  b.crystalline_fraction = m.crystalline_fraction;
+  b.n_used = m.n_used;
   return b;
+}
+
+std::vector<OrderMeans> order_means_by_group(const BondOrder& b, const std::vector<int>& group, std::size_t n_groups) {
+  if (group.size() != b.q6.size())
+    throw InputError("group labels have " + std::to_string(group.size()) +
+                     " entries, expected one per particle (" + std::to_string(b.q6.size()) + ")");
+  std::vector<OrderMeans> m(n_groups);
+  std::vector<double> sum(n_groups, 0);
+  std::vector<std::int64_t> xtal(n_groups, 0);
+  for (std::size_t i = 0; i < group.size(); ++i) {
+    const int g = group[i];
+    if (g < 0 || static_cast<std::size_t>(g) >= n_groups) continue;
+    ++m[g].n_used;
+    sum[g] += b.q6[i];
+    xtal[g] += b.crystalline[i];
+  }
+  for (std::size_t g = 0; g < n_groups; ++g)
+    if (m[g].n_used > 0) {
+      m[g].q6_mean = sum[g] / static_cast<double>(m[g].n_used);
+      m[g].crystalline_fraction = static_cast<double>(xtal[g]) / static_cast<double>(m[g].n_used);
+    }
+  return m;
 }
 
 }  // namespace pack::contacts

@@ -41,6 +41,17 @@ struct BondOrder {
 /// solid_bonds >= 1).
 BondOrder bond_order(const Snapshot& s, const std::vector<char>& region, const BondOrderOptions& opt = {});
 
+/// The region means of BondOrder over one group of particles.
+struct OrderMeans {
+  double q6_mean = 0;
+  double crystalline_fraction = 0;
+  std::int64_t n_used = 0;
+};
+/// BondOrder's means over several groups at once (the slabs of a height profile), in one
+/// pass: m[g] is what bond_order gives over the mask (group == g). `group` has one entry per
+/// particle, in [0, n_groups) or -1 (in no group).
+std::vector<OrderMeans> order_means_by_group(const BondOrder& b, const std::vector<int>& group, std::size_t n_groups);
+
 /// Y_lm(theta, phi) for l = 6, m = -6..6 of a unit vector (Condon-Shortley phase), the
 /// spherical harmonics bond_order uses; `out` has 13 entries, out[m + 6].
 void spherical_harmonics_6(const Vec3& unit, std::complex<double>* out);

@@ -73,13 +73,13 @@ std::vector<int> contact_counts(const ContactNetwork& net, bool count_wall_conta
   return k;
 }
 
-CoordinationStats coordination(const ContactNetwork& net, const CoordinationOptions& opt) {
+namespace {
+
+/// Contacts per particle after the rattler removal of `opt` (-1 for a removed rattler), and
+/// the removal's record in `st`.
+std::vector<int> counts_after_removal(const ContactNetwork& net, const CoordinationOptions& opt,
+                                      CoordinationStats& st) {
   const std::size_t n = net.n_particles;
-  if (!opt.region.empty() && opt.region.size() != n)
-    throw InputError("region mask has " + std::to_string(opt.region.size()) +
-                     " entries, expected one per particle (" + std::to_string(n) + ")");
-  const auto in_region = [&](std::size_t i) { return opt.region.empty() || opt.region[i] != 0; };
-  CoordinationStats st;
   std::vector<int> k = contact_counts(net, opt.count_wall_contacts);
   std::vector<char> removed(n, 0);
   if (opt.rattlers.remove) {
@@ -121,39 +121,81 @@ CoordinationStats coordination(const ContactNetwork& net, const CoordinationOpti
     for (std::size_t q = 0; q < n; ++q)
       if (removed[q]) {
         ++st.n_rattlers;
-        if (in_region(q)) ++st.n_rattlers_region;
+        k[q] = -1;
       }
   }
-  double sum = 0, sum2 = 0;
-  int kmax = 0;
+  return k;
+}
+
+/// Z, its error and P(Z) of each group from the counts `k` (-1: removed), one pass.
+/// group(q) is the group of particle q in [0, stats.size()) or -1.
+template <class Group>
+void group_statistics(const std::vector<int>& k, Group group, std::vector<CoordinationStats>& stats) {
+  const std::size_t n = k.size(), ng = stats.size();
+  std::vector<double> sum(ng, 0), sum2(ng, 0);
   for (std::size_t q = 0; q < n; ++q) {
-    if (!in_region(q)) continue;
+    const int g = group(q);
+    if (g < 0) continue;
+    CoordinationStats& st = stats[g];
     ++st.n_region;
-    if (removed[q]) continue;
+    if (k[q] < 0) {
+      ++st.n_rattlers_region;
+      continue;
+    }
     ++st.n_counted;
-    sum += k[q];
-    sum2 += static_cast<double>(k[q]) * k[q];
-    kmax = std::max(kmax, k[q]);
+    sum[g] += k[q];
+    sum2[g] += static_cast<double>(k[q]) * k[q];
+    if (static_cast<std::size_t>(k[q]) >= st.histogram.size()) st.histogram.resize(k[q] + 1, 0);
+    ++st.histogram[k[q]];
   }
-  st.histogram.assign(st.n_counted ? kmax + 1 : 0, 0);
-  for (std::size_t q = 0; q < n; ++q)
-    if (in_region(q) && !removed[q]) ++st.histogram[k[q]];
-  if (st.n_counted > 0) {
-    const double m = static_cast<double>(st.n_counted);
-    st.Z = sum / m;
-    // Sample variance of the per-particle counts; clamp: round-off can make it -0.
-    const double var = st.n_counted > 1 ? std::max(0.0, (sum2 - sum * sum / m) / (m - 1)) : 0.0;
-    st.Z_err = std::sqrt(var / m);
-    st.P.resize(st.histogram.size());
-    for (std::size_t z = 0; z < st.histogram.size(); ++z) st.P[z] = st.histogram[z] / m;
+  for (std::size_t g = 0; g < ng; ++g) {
+    CoordinationStats& st = stats[g];
+    if (st.n_counted > 0) {
+      const double m = static_cast<double>(st.n_counted);
+      st.Z = sum[g] / m;
+      // Sample variance of the per-particle counts; clamp: round-off can make it -0.
+      const double var = st.n_counted > 1 ? std::max(0.0, (sum2[g] - sum[g] * sum[g] / m) / (m - 1)) : 0.0;
+      st.Z_err = std::sqrt(var / m);
+      st.P.resize(st.histogram.size());
+      for (std::size_t z = 0; z < st.histogram.size(); ++z) st.P[z] = st.histogram[z] / m;
+    }
+    auto hist = [&](std::size_t z) { return z < st.histogram.size() ? st.histogram[z] : 0; };
+    st.n0 = hist(0);
+    st.n1 = hist(1);
+    st.n2 = hist(2);
   }
-  auto hist = [&](std::size_t z) { return z < st.histogram.size() ? st.histogram[z] : 0; };
-  st.n0 = hist(0);
-  st.n1 = hist(1);
-  st.n2 = hist(2);
-  st.contacts_per_particle = k;
-  for (std::size_t q = 0; q < n; ++q)
-    if (removed[q]) st.contacts_per_particle[q] = -1;
+}
+
+}  // namespace
+
+CoordinationStats coordination(const ContactNetwork& net, const CoordinationOptions& opt) {
+  const std::size_t n = net.n_particles;
+  if (!opt.region.empty() && opt.region.size() != n)
+    throw InputError("region mask has " + std::to_string(opt.region.size()) +
+                     " entries, expected one per particle (" + std::to_string(n) + ")");
+  std::vector<CoordinationStats> st(1);
+  std::vector<int> k = counts_after_removal(net, opt, st[0]);
+  group_statistics(k, [&](std::size_t q) { return opt.region.empty() || opt.region[q] != 0 ? 0 : -1; }, st);
+  st[0].contacts_per_particle = std::move(k);
+  return std::move(st[0]);
+}
+
+std::vector<CoordinationStats> coordination_by_group(const ContactNetwork& net, const CoordinationOptions& opt,
+                                                     const std::vector<int>& group, std::size_t n_groups) {
+  const std::size_t n = net.n_particles;
+  if (group.size() != n)
+    throw InputError("group labels have " + std::to_string(group.size()) +
+                     " entries, expected one per particle (" + std::to_string(n) + ")");
+  CoordinationStats removal;
+  const std::vector<int> k = counts_after_removal(net, opt, removal);
+  std::vector<CoordinationStats> st(n_groups);
+  for (auto& g : st) {
+    g.rattlers_removed = removal.rattlers_removed;
+    g.rattler_min_contacts = removal.rattler_min_contacts;
+    g.n_rattlers = removal.n_rattlers;
+    g.rattler_iterations = removal.rattler_iterations;
+  }
+  group_statistics(k, [&](std::size_t q) { return group[q] >= 0 && static_cast<std::size_t>(group[q]) < n_groups ? group[q] : -1; }, st);
   return st;
 }
 

@@ -105,6 +105,13 @@ struct CoordinationStats {
 /// the region mask has the wrong size.
 CoordinationStats coordination(const ContactNetwork& net, const CoordinationOptions& opt = {});
 
+/// coordination() over several groups of particles at once (the slabs of a height profile):
+/// stats[g] are what coordination() gives with the region mask (group == g), from one
+/// rattler removal and one pass. `group` has one entry per particle, in [0, n_groups) or -1
+/// (in no group); opt.region is ignored and contacts_per_particle is left empty.
+std::vector<CoordinationStats> coordination_by_group(const ContactNetwork& net, const CoordinationOptions& opt,
+                                                     const std::vector<int>& group, std::size_t n_groups);
+
 /// Contacts per particle (both ends; wall contacts included when asked), no removal.
 std::vector<int> contact_counts(const ContactNetwork& net, bool count_wall_contacts = true);
 

@@ -37,5 +37,12 @@ struct CellStatistics {
 CellStatistics cell_statistics(const Snapshot& s, const CellRecords& t, const Region& r);
 /// The same from a whole tessellation.
 CellStatistics cell_statistics(const Snapshot& s, const Tessellation& t, const Region& r);
+/// cell_statistics over several groups of particles at once (the slabs of a height
+/// profile), in one pass: out[g] is what cell_statistics gives over the particles with
+/// group == g, with region volume volumes[g]. `group` has one entry per particle, in
+/// [0, volumes.size()) or -1 (in no group).
+std::vector<CellStatistics> cell_statistics_by_group(const Snapshot& s, const CellRecords& t,
+                                                     const std::vector<int>& group,
+                                                     const std::vector<double>& volumes);
 
 }  // namespace pack::voronoi

@@ -167,6 +167,41 @@ TEST(Rattlers, IteratedRemovalWithStatedRule) {
   EXPECT_DOUBLE_EQ(all.Z, 0.0);
 }
 
+// Groups (the slabs of a height profile): each group's statistics are those of a region
+// mask of that group, with one removal for all; -1 and out-of-range labels are in no group.
+TEST(Rattlers, GroupsGiveTheStatisticsOfTheirRegionMasks) {
+  const double h = std::sqrt(3.0) / 2;
+  Snapshot s = open_snapshot({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0),
+                              Vec3(0, 5, 0), Vec3(1, 5, 0), Vec3(0.5, 5 + h, 0), Vec3(-5, -5, -5)});
+  const ContactNetwork net = build_contacts(s);
+  const std::vector<int> group = {0, 0, 1, 1, 1, -1, 7};  // 7: beyond the 2 groups
+  for (bool remove : {false, true}) {
+    CoordinationOptions opt;
+    opt.rattlers = {remove, 2};
+    const auto st = coordination_by_group(net, opt, group, 2);
+    ASSERT_EQ(st.size(), 2u);
+    for (int g = 0; g < 2; ++g) {
+      CoordinationOptions mask = opt;
+      mask.region.assign(s.size(), 0);
+      for (std::size_t i = 0; i < s.size(); ++i) mask.region[i] = group[i] == g;
+      const CoordinationStats want = coordination(net, mask);
+      EXPECT_EQ(st[g].n_region, want.n_region) << g;
+      EXPECT_EQ(st[g].n_counted, want.n_counted) << g;
+      EXPECT_EQ(st[g].Z, want.Z) << g;
+      EXPECT_EQ(st[g].Z_err, want.Z_err) << g;
+      EXPECT_EQ(st[g].histogram, want.histogram) << g;
+      EXPECT_EQ(st[g].n_rattlers, want.n_rattlers) << g;
+      EXPECT_EQ(st[g].n_rattlers_region, want.n_rattlers_region) << g;
+      EXPECT_TRUE(st[g].contacts_per_particle.empty());
+    }
+    // Without removal: group 0 is the chain's end and middle (1 + 2 contacts), group 1 the
+    // other end and two triangle corners (1 + 2 + 2); with "< 2" the chain is gone.
+    EXPECT_DOUBLE_EQ(st[0].Z, remove ? 0.0 : 1.5);
+    EXPECT_DOUBLE_EQ(st[1].Z, remove ? 2.0 : 5.0 / 3);
+  }
+  EXPECT_THROW(coordination_by_group(net, {}, std::vector<int>(3, 0), 1), InputError);
+}
+
 // Frictionless rule on a jammed-like lattice: nothing is a rattler in FCC.
 TEST(Rattlers, FccHasNone) {
   CoordinationOptions opt;

@@ -82,6 +82,27 @@ def test_voro_analyze_same_results(tmp_path, periodic, args):
     np.testing.assert_array_equal(np.array(p["P_greater_err"], dtype=float), fr.omega_s.P_greater_err)
 
 
+def test_height_profile_matches_the_tool(tmp_path):
+    """FrameAnalysis.height_profile gives voro-analyze --profile value for value."""
+    s = random_packing(300, periodic=(True, True, False))
+    path = str(tmp_path / "in.h5")
+    ap.write_h5md(path, s)
+    prof = tmp_path / "profile.csv"
+    run_tool("voro-analyze", path, "--compute", "volumes,contacts,order", "--bulk", "2", "--rattlers", "2",
+             "--profile", prof, "--profile-slab", "1.5", "-q")
+    fr = ap.analyze(ap.read_snapshot(path), compute="volumes,contacts,order", bulk=2.0, rattlers=2, file=path)
+    p = fr.height_profile(slab=1.5)
+    t = read_table(prof)
+    assert len(p["n"]) == len(t["n"]) > 3
+    assert p["n"].sum() == len(s.radii)
+    for name in ("z_lo", "z_hi", "n", "n_region", "phi", "phi_cells", "omega", "Z", "Z_err", "n_Z", "q6_mean",
+                 "crystalline_fraction"):
+        cli = np.array([float(v) if v != "" else 0.0 for v in t[name]])
+        np.testing.assert_array_equal(cli, p[name], err_msg=name)
+    with pytest.raises(ValueError, match="positive number of mean radii"):
+        fr.height_profile(slab=0)
+
+
 def test_low_level_calls_match_the_tool(tmp_path):
     """tessellate / omega_s_distribution / build_contacts / force_balance called one by one
     give the numbers of voro-analyze (periodic box: no top-wall lowering)."""

@@ -169,7 +169,8 @@ TEST(VoroAnalyzeCli, HelpListsExactlyTheDocumentedOptionsAndEndsWithExamples) {
       "--contact-tol", "--rattlers", "--thresholds", "--threshold-tol", "--omega-s-method",
       "--omega-s-grid", "--omega-s-samples", "--omega-s-directions", "--seed", "--include-clipped",
       "--omega-s-table", "--open", "--top-wall", "--threads", "--whole-box", "--per-particle",
-      "--per-particle-format", "--per-particle-moments", "--neighbours", "--summary", "--json",
+      "--per-particle-format", "--per-particle-moments", "--profile", "--profile-slab", "--neighbours",
+      "--summary", "--json",
       "--results", "--force", "-q", "--quiet"};
   EXPECT_EQ(help_option_names(r.out), expected) << r.out;
   EXPECT_NE(r.out.find("Exit codes: 0 ok, 2 usage"), std::string::npos);
@@ -493,5 +494,136 @@ TEST(VoroAnalyzeCli, BulkRuleRefusesAPileTooThinForAnyBulk) {
   EXPECT_FALSE(fs::exists(dir + "/out.csv"));
   r = run_command(tool_path("voro-analyze") + " --help");
   EXPECT_NE(r.out.find("--whole-box"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// The data rows of a CSV (no '#' comments), each split at commas; the first row is the header.
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(read_text(path));
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+// Column `name` of a row of csv_rows (NaN for an empty field).
+double field(const std::vector<std::vector<std::string>>& rows, std::size_t row, const std::string& name) {
+  const auto& h = rows.at(0);
+  const std::size_t c = std::find(h.begin(), h.end(), name) - h.begin();
+  if (c >= h.size()) throw std::runtime_error("no column " + name);
+  const std::string& v = rows.at(row).at(c);
+  return v.empty() ? NAN : std::stod(v);
+}
+
+}  // namespace
+
+// Height profile, known answer: an SC column (4 x 4 x 8, radius 0.5, open z from 0 to 8)
+// in slabs of 2 radii holds one layer per slab: phi = phi_cells = pi/6 in every slab, Z = 6
+// inside and 5 in the two end layers (no floor contacts in a dump), q6 = 1/sqrt 8 inside, no
+// crystalline sphere; the end layers' cells are clipped at the box walls.
+TEST(VoroAnalyzeCli, HeightProfileOfASimpleCubicColumn) {
+  std::ostringstream o;
+  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n128\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 8\n";
+  o << "ITEM: ATOMS id x y z radius\n";
+  int id = 1;
+  for (int k = 0; k < 8; ++k)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) o << id++ << " " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
+  const std::string dir = fresh_temp_dir("profile");
+  write_text(dir + "/col.dump", o.str());
+  auto r = run_command(tool_path("voro-analyze") + " " + dir + "/col.dump --compute volumes,contacts,order --profile " +
+                       dir + "/p.csv -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = csv_rows(dir + "/p.csv");
+  ASSERT_EQ(rows.size(), 1u + 8u);
+  for (std::size_t k = 0; k < 8; ++k) {
+    const std::size_t row = k + 1;
+    const bool end = k == 0 || k == 7;
+    EXPECT_EQ(field(rows, row, "z_lo"), double(k));
+    EXPECT_EQ(field(rows, row, "z_hi"), double(k + 1));
+    EXPECT_EQ(field(rows, row, "z_mid_radii"), 2.0 * k + 1);
+    EXPECT_EQ(field(rows, row, "n"), 16);
+    EXPECT_EQ(field(rows, row, "n_region"), 16);
+    EXPECT_NEAR(field(rows, row, "phi"), std::numbers::pi / 6, 1e-12);
+    EXPECT_NEAR(field(rows, row, "phi_cells"), std::numbers::pi / 6, 1e-12);
+    EXPECT_EQ(field(rows, row, "n_clipped"), end ? 16 : 0);
+    EXPECT_EQ(field(rows, row, "Z"), end ? 5 : 6) << k;
+    EXPECT_EQ(field(rows, row, "Z_err"), 0);
+    if (!end) {  // the end layers have 5 bonds
+      EXPECT_NEAR(field(rows, row, "q6_mean"), 1 / std::sqrt(8.0), 1e-12) << k;
+    }
+    EXPECT_EQ(field(rows, row, "crystalline_fraction"), 0);
+  }
+  // Volumes only: the contact and order columns are empty, not zero.
+  r = run_command(tool_path("voro-analyze") + " " + dir + "/col.dump --compute volumes --profile " + dir +
+                  "/v.csv --profile-slab 4 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto v = csv_rows(dir + "/v.csv");
+  ASSERT_EQ(v.size(), 1u + 4u);
+  EXPECT_EQ(field(v, 2, "n"), 32);
+  EXPECT_TRUE(std::isnan(field(v, 2, "Z")));
+  EXPECT_TRUE(std::isnan(field(v, 2, "q6_mean")));
+  EXPECT_NEAR(field(v, 2, "phi_cells"), std::numbers::pi / 6, 1e-12);
+  fs::remove_all(dir);
+}
+
+// On a real deposit each slab's row is, to the last digit, the summary of an analysis
+// restricted to that slab by --region, and the slabs partition the particles.
+TEST(VoroAnalyzeCli, HeightProfileSlabsAreTheSummariesOfTheirRegions) {
+  const std::string dir = fresh_temp_dir("profile_deposit");
+  const std::string deposit = std::string(PACK_TEST_DATA) + "/../../sample_data/deposit_ad0.05_mu1e-5_n1000.h5";
+  const std::string base = tool_path("voro-analyze") + " " + deposit + " --compute volumes,contacts,order -q --json -";
+  auto b = run_command(base + " --bulk 3 --profile " + dir + "/p.csv --profile-slab 3");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto rows = csv_rows(dir + "/p.csv");
+  ASSERT_GT(rows.size(), 6u);
+  double n = 0, n_region = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    n += field(rows, k, "n");
+    n_region += field(rows, k, "n_region");
+  }
+  EXPECT_EQ(n, json_number(b.out, "N_total"));
+  EXPECT_EQ(n_region, json_number(b.out, "N"));
+  const auto& head = rows[0];
+  const std::size_t lo = std::find(head.begin(), head.end(), "z_lo") - head.begin();
+  const std::size_t hi = std::find(head.begin(), head.end(), "z_hi") - head.begin();
+  for (std::size_t k : {std::size_t(1), std::size_t(3), rows.size() / 2, rows.size() - 2}) {
+    auto r = run_command(base + " --region " + rows[k][lo] + ":" + rows[k][hi]);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(field(rows, k, "n"), json_number(r.out, "N")) << k;
+    EXPECT_EQ(field(rows, k, "Z"), json_number(r.out, "Z")) << k;
+    EXPECT_EQ(field(rows, k, "Z_err"), json_number(r.out, "Z_err")) << k;
+    EXPECT_EQ(field(rows, k, "phi_cells"), json_number(r.out, "phi_cells")) << k;
+    EXPECT_EQ(field(rows, k, "phi"), json_number(r.out, "phi")) << k;
+    EXPECT_EQ(field(rows, k, "q6_mean"), json_number(r.out, "q6_mean")) << k;
+    EXPECT_EQ(field(rows, k, "crystalline_fraction"), json_number(r.out, "crystalline_fraction")) << k;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(VoroAnalyzeCli, HeightProfileOptionsAreChecked) {
+  const std::string dir = fresh_temp_dir("profile_bad");
+  write_text(dir + "/sc.dump", sc_dump(3));
+  const std::string base = tool_path("voro-analyze") + " " + dir + "/sc.dump";
+  auto r = run_command(base + " --profile " + dir + "/p.csv --profile-slab 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--profile-slab must be a positive number of mean radii, got 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/p.csv"));
+  r = run_command(base + " --profile-slab 3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--profile-slab needs --profile"), std::string::npos) << r.err;
+  r = run_command(base + " " + dir + "/sc.dump --profile " + dir + "/p.csv");  // two inputs
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("and --profile write one frame"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/p.csv"));
   fs::remove_all(dir);
 }

@@ -16,10 +16,12 @@
 #include <thread>
 #include <vector>
 
+#include "analysis/height_profile.h"
 #include "analysis/voro_analysis.h"
 #include "core/atomic_file.h"
 #include "core/command_line.h"
 #include "core/errors.h"
+#include "core/format.h"
 #include "core/json.h"
 #include "core/progress.h"
 #include "core/tolerances.h"
@@ -47,6 +49,9 @@ constexpr const char* kEpilog =
     "  voro-analyze packing.h5 --bulk 4 --compute all --per-particle cells.csv --json summary.json\n"
     "      the bulk (4 mean radii off the floor and the surface): summary on stdout, every\n"
     "      quantity, a per-particle table and the summary as JSON\n"
+    "  voro-analyze packing.h5 --bulk 4 --compute volumes,contacts,order --profile profile.csv\n"
+    "      Z, phi_cells, q6 and the crystalline fraction per 2 mean radii of height, to see\n"
+    "      whether the bulk is homogeneous\n"
     "  voro-analyze runs/*.h5 --bulk 4 --threads 2 --results results.csv\n"
     "      one results row per snapshot appended for fit-eos (runs may share the file)\n"
     "  voro-analyze atoms.dump.zst --radius-by-type 1=5e-6 --contact-file contacts.dump \\\n"
@@ -69,7 +74,8 @@ struct Cli {
   std::string omega_s_method = "exact", omega_s_grid, omega_s_directions = "fibonacci";
   std::size_t omega_s_samples = 1000;
   unsigned long seed = 1;
-  std::string per_particle, per_particle_format, neighbours, summary, results, json, omega_s_table;
+  std::string per_particle, per_particle_format, neighbours, summary, results, json, omega_s_table, profile;
+  double profile_slab = 2;
   bool all_frames = false, include_clipped = false, moments = false, force = false,
        quiet = false, whole_box = false;
 };
@@ -196,6 +202,12 @@ po::options_description make_options(Cli& c) {
         "positions) or dump (LAMMPS text dump with extra columns, for OVITO)")
     ("per-particle-moments", po::bool_switch(&c.moments),
         "per-particle mean and variance of omega_s in --per-particle")
+    ("profile", po::value(&c.profile),
+        "height profile CSV: per slab of centre height from the box's lower bound (the floor) "
+        "to the highest centre, n, n_region, phi, and of the quantities computed phi_cells, "
+        "omega, Z, Z_err, q6_mean, crystalline_fraction, by the summary's definitions (one frame)")
+    ("profile-slab", po::value(&c.profile_slab)->default_value(2, "2"),
+        "slab thickness of --profile [mean radii]")
     ("neighbours", po::value(&c.neighbours), "per-face CSV: id_i, id_j (or wall_*), area "
                                              "[length^2], h_ij [length], outward normal (one "
                                              "frame)")
@@ -356,7 +368,7 @@ void check_outputs(const Cli& c) {
   const std::string& m = c.summary;
   if (m.size() >= 5 && m.compare(m.size() - 5, 5, ".json") == 0)
     throw UsageError("--summary writes CSV; use --json " + m + " for the JSON summary");
-  for (const auto* p : {&c.per_particle, &c.neighbours, &c.summary, &c.omega_s_table})
+  for (const auto* p : {&c.per_particle, &c.neighbours, &c.summary, &c.omega_s_table, &c.profile})
     if (!p->empty()) check_writable(*p, c.force);
   if (!c.json.empty() && c.json != "-") check_writable(c.json, c.force);
   if (!c.results.empty()) check_writable(c.results, /*overwrite=*/true);  // appended: only its directory
@@ -460,8 +472,8 @@ std::vector<Report> analyze_frames(const Cli& c, const io::FrameSelection& sel, 
 }
 
 /// Prints the summaries and warnings and writes every requested output.
-void report(const Cli& c, const std::vector<Report>& reports, bool single, const Kept& kept,
-            const std::vector<std::string>& header) {
+void report(const Cli& c, const analysis::AnalysisOptions& ao, const std::vector<Report>& reports, bool single,
+            const Kept& kept, const std::vector<std::string>& header) {
   const bool json_to_stdout = c.json == "-";
   std::vector<std::vector<analysis::SummaryField>> rows;
   std::vector<std::vector<std::string>> result_rows;
@@ -482,6 +494,9 @@ void report(const Cli& c, const std::vector<Report>& reports, bool single, const
     if (!c.neighbours.empty()) analysis::write_neighbours(c.neighbours, s, kept.result, header, c.force);
     if (!c.omega_s_table.empty())
       structure::write_omega_s_table(c.omega_s_table, kept.result.structure.omega_s, header, c.force);
+    if (!c.profile.empty())
+      analysis::write_profile(c.profile, s, analysis::height_profile(s, kept.result, ao, c.profile_slab), header,
+                              c.force);
   }
   if (!c.json.empty()) write_json_file(c.json, analysis::summary_json(rows), c.force);
   if (!c.summary.empty()) analysis::write_summaries(c.summary, rows, header, c.force);
@@ -529,19 +544,23 @@ int main(int argc, char** argv) {
     const ReadSetup rs = read_setup(c, vm);
     const io::FrameSelection sel = frame_selection(c, vm);
     check_outputs(c);
+    if (!vm["profile-slab"].defaulted() && c.profile.empty()) throw UsageError("--profile-slab needs --profile");
+    if (!c.profile.empty() && !(c.profile_slab > 0 && std::isfinite(c.profile_slab)))
+      throw UsageError("--profile-slab must be a positive number of mean radii, got " + format_cell(c.profile_slab));
     // One frame of one file, or --all-frames on a file of one frame.
-    const bool one_frame_outputs = !c.per_particle.empty() || !c.neighbours.empty() || !c.omega_s_table.empty();
+    const bool one_frame_outputs =
+        !c.per_particle.empty() || !c.neighbours.empty() || !c.omega_s_table.empty() || !c.profile.empty();
     bool single = c.inputs.size() == 1 && !sel.all;
     if (one_frame_outputs && c.inputs.size() == 1 && sel.all) single = io::list_timesteps(c.inputs[0]).size() == 1;
     if (one_frame_outputs && !single)
-      throw InputError("--per-particle, --neighbours and --omega-s-table write one frame: select a single "
-                       "frame of a single file");
+      throw InputError("--per-particle, --neighbours, --omega-s-table and --profile write one frame: select a "
+                       "single frame of a single file");
     const std::vector<std::string> header = {
         "voro-analyze " + std::string(PACK_VERSION), "command: " + command_line(argc, argv),
         "lengths in the snapshot's unit (SI metres for dem-pack output)"};
     Kept kept;
     const std::vector<Report> reports = analyze_frames(c, sel, rs, ao, single, kept);
-    report(c, reports, single, kept, header);
+    report(c, ao, reports, single, kept, header);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "voro-analyze: error: %s\n", e.what());
     return exit_code(e);

@@ -6,6 +6,7 @@
 
 #include "common.h"
 #include "options.h"
+#include "analysis/height_profile.h"
 #include "analysis/voro_analysis.h"
 #include "core/json.h"
 #include "core/tolerances.h"
@@ -36,6 +37,7 @@ py::object field_value(const analysis::SummaryField& f) {
 struct Frame {
   std::shared_ptr<const Snapshot> snapshot;  // kept for summaries and columns
   FrameResult result;
+  analysis::AnalysisOptions options;  // what it was computed with (the height profile's rules)
 };
 
 }  // namespace
@@ -110,6 +112,52 @@ void init_analysis(py::module_& m) {
              return d;
            },
            "the row voro-analyze --results appends (values as the exact text written)")
+      .def("height_profile",
+           [](const Frame& f, double slab) {
+             const auto slabs = analysis::height_profile(*f.snapshot, f.result, f.options, slab);
+             const std::size_t n = slabs.size();
+             std::vector<double> z_lo(n), z_hi(n), phi(n), phi_cells(n), omega(n), z(n), z_err(n), q6(n), xtal(n);
+             std::vector<double> count(n), in_region(n), n_z(n);
+             for (std::size_t g = 0; g < n; ++g) {
+               const auto& p = slabs[g];
+               z_lo[g] = p.z_lo;
+               z_hi[g] = p.z_hi;
+               count[g] = static_cast<double>(p.n);
+               in_region[g] = static_cast<double>(p.n_region);
+               phi[g] = p.phi;
+               phi_cells[g] = p.cells.phi_cells;
+               omega[g] = p.cells.omega;
+               z[g] = p.z.Z;
+               z_err[g] = p.z.Z_err;
+               n_z[g] = static_cast<double>(p.z.n_counted);
+               q6[g] = p.order.q6_mean;
+               xtal[g] = p.order.crystalline_fraction;
+             }
+             py::dict d;
+             d["z_lo"] = owned(std::move(z_lo));
+             d["z_hi"] = owned(std::move(z_hi));
+             d["n"] = owned(std::move(count));
+             d["n_region"] = owned(std::move(in_region));
+             d["phi"] = owned(std::move(phi));
+             if (f.result.has_cells) {
+               d["phi_cells"] = owned(std::move(phi_cells));
+               d["omega"] = owned(std::move(omega));
+             }
+             if (f.result.has_structure && f.result.structure.has_contacts) {
+               d["Z"] = owned(std::move(z));
+               d["Z_err"] = owned(std::move(z_err));
+               d["n_Z"] = owned(std::move(n_z));
+             }
+             if (f.result.has_order) {
+               d["q6_mean"] = owned(std::move(q6));
+               d["crystalline_fraction"] = owned(std::move(xtal));
+             }
+             return d;
+           },
+           py::arg("slab") = 2.0,
+           "voro-analyze --profile as a dict of arrays, one entry per slab of `slab` mean radii of centre "
+           "height (z_lo, z_hi, n, n_region, phi, and of the quantities computed phi_cells, omega, Z, Z_err, "
+           "n_Z, q6_mean, crystalline_fraction); a slab without particles (n = 0) holds 0 for its means")
       .def("write_omega_s_table",
            [](const Frame& f, const std::string& path, bool overwrite) {
              if (!f.result.has_structure || !f.result.structure.has_omega_s)
@@ -166,6 +214,7 @@ void init_analysis(py::module_& m) {
         ao.keep_tessellation = true;  // FrameAnalysis.cells is the whole Tessellation
         auto f = std::make_shared<Frame>();
         f->snapshot = s;
+        f->options = ao;
         {
           py::gil_scoped_release release;
           f->result = analysis::analyze(*s, ao);

@@ -37,6 +37,7 @@ std::vector<ProfileSlab> height_profile(const Snapshot& s, const FrameResult& r,
   for (std::size_t g = 0; g < ns; ++g) {
     slabs[g].z_lo = z0 + static_cast<double>(g) * width;
     slabs[g].z_hi = z0 + static_cast<double>(g + 1) * width;
+    slabs[g].z_mid_radii = (static_cast<double>(g) + 0.5) * slab_radii;
   }
   std::vector<int> group(n);
   std::vector<double> vp(ns, 0);
@@ -82,11 +83,8 @@ std::vector<ProfileSlab> height_profile(const Snapshot& s, const FrameResult& r,
   return slabs;
 }
 
-void write_profile(const std::string& path, const Snapshot& s, const std::vector<ProfileSlab>& slabs,
+void write_profile(const std::string& path, const std::vector<ProfileSlab>& slabs,
                    const std::vector<std::string>& header_comments, bool overwrite) {
-  double r_sum = 0;
-  for (double ri : s.radius) r_sum += ri;
-  const double r_mean = s.size() ? r_sum / static_cast<double>(s.size()) : 1;
   const auto num = [](double v) { return format_cell(v); };
   const auto count = [](std::size_t v) { return std::to_string(v); };
   std::vector<std::string> header = header_comments;
@@ -96,7 +94,7 @@ void write_profile(const std::string& path, const Snapshot& s, const std::vector
                      "n_unbounded", "n_clipped", "Z", "Z_err", "n_Z", "q6_mean", "crystalline_fraction"},
                     header, overwrite);
   for (const ProfileSlab& p : slabs) {
-    std::vector<std::string> row = {num(p.z_lo), num(p.z_hi), num((0.5 * (p.z_lo + p.z_hi) - s.box.lo[2]) / r_mean),
+    std::vector<std::string> row = {num(p.z_lo), num(p.z_hi), num(p.z_mid_radii),
                                     count(p.n), count(p.n_region), num(p.phi)};
     const bool cells = p.has_cells && p.cells.n_cells > 0;
     row.push_back(cells ? num(p.cells.phi_cells) : "");

@@ -13,6 +13,7 @@ namespace pack::analysis {
 /// One slab: the particles whose centre has z_lo <= z < z_hi.
 struct ProfileSlab {
   double z_lo = 0, z_hi = 0;  // length units of the snapshot
+  double z_mid_radii = 0;     // the slab's middle above the box's lower bound, in mean radii
   std::size_t n = 0;          // centres in the slab
   std::size_t n_region = 0;   // of which in the analysis region (--bulk, --region)
   /// phi = particle volume of the slab's centres / slab volume (L_x L_y (z_hi - z_lo)),
@@ -39,7 +40,7 @@ inline constexpr std::size_t kMaxProfileSlabs = 1000000;
 /// z_lo, z_hi [length], z_mid_radii (slab middle above the box's lower bound, mean radii),
 /// n, n_region, phi, then with volumes phi_cells, omega, n_cells, n_unbounded, n_clipped,
 /// with contacts Z, Z_err, n_Z, with order q6_mean, crystalline_fraction.
-void write_profile(const std::string& path, const Snapshot& s, const std::vector<ProfileSlab>& slabs,
+void write_profile(const std::string& path, const std::vector<ProfileSlab>& slabs,
                    const std::vector<std::string>& header_comments, bool overwrite);
 
 }  // namespace pack::analysis

@@ -33,6 +33,20 @@ std::string sc_dump(int n, const std::string& extra_header = "") {
   return o.str();
 }
 
+// A 4 x 4 SC column of `layers` layers (radius 0.5, spacing 1) on the floor of a box open
+// along z from 0 to `box_height`, periodic in x and y, as a LAMMPS dump.
+std::string sc_column_dump(int layers, double box_height) {
+  std::ostringstream o;
+  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n" << 16 * layers
+    << "\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 " << box_height << "\n";
+  o << "ITEM: ATOMS id x y z radius\n";
+  int id = 1;
+  for (int k = 0; k < layers; ++k)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) o << id++ << " " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
+  return o.str();
+}
+
 // A top-level number of the JSON summary; NaN when the key is absent or null.
 double json_number(const std::string& json, const std::string& key) {
   const pack::Json j = pack::Json::parse(json);
@@ -185,15 +199,8 @@ TEST(VoroAnalyzeCli, HelpListsExactlyTheDocumentedOptionsAndEndsWithExamples) {
 TEST(VoroAnalyzeCli, BulkRegionOnOpenZBox) {
   // SC lattice 4x4x8 in a box open along z: top and bottom layers are clipped at the
   // walls; with --bulk 1.5 only the inner layers (bounded cells of volume 1) count.
-  std::ostringstream o;
-  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n128\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 8\n";
-  o << "ITEM: ATOMS id x y z radius\n";
-  int id = 1;
-  for (int k = 0; k < 8; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) o << id++ << " " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
   const std::string dir = fresh_temp_dir("bulk");
-  write_text(dir + "/col.dump", o.str());
+  write_text(dir + "/col.dump", sc_column_dump(8, 8));
   auto r = run_command(tool_path("voro-analyze") + " " + dir + "/col.dump --bulk 1.5 --json -");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json_number(r.out, "N"), 96);  // centres 1.5 .. 6.5 of z in [0.75, 7.25)
@@ -302,15 +309,8 @@ TEST(VoroAnalyzeCli, TopWallLoweredOnlyChangesCellsThatReachIt) {
   // 4x4x4 SC block at the bottom of a box 20 tall, open along z (a deposit under a tall
   // empty box). Lowering the wall to the top + 4 mean radii (z = 4 + 2) leaves every cell
   // that does not reach it unchanged (volume 1) and only changes the flagged top layer.
-  std::ostringstream o;
-  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n64\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 20\n";
-  o << "ITEM: ATOMS id x y z radius\n";
-  int id = 1;
-  for (int k = 0; k < 4; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) o << id++ << " " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
   const std::string dir = fresh_temp_dir("topwall");
-  write_text(dir + "/tall.dump", o.str());
+  write_text(dir + "/tall.dump", sc_column_dump(4, 20));
   const std::string base = tool_path("voro-analyze") + " " + dir + "/tall.dump -q --compute volumes --json -";
   auto low = run_command(base + " --region 0:3");  // default --top-wall 4
   auto box = run_command(base + " --region 0:3 --top-wall box");
@@ -477,15 +477,8 @@ TEST(VoroAnalyzeCli, FramesOneAtATimeGiveTheSameReportsForAnyThreadCount) {
 // A pile too thin for any bulk is refused with a message that says so; the help
 // lists --whole-box.
 TEST(VoroAnalyzeCli, BulkRuleRefusesAPileTooThinForAnyBulk) {
-  std::ostringstream o;  // two layers of an SC lattice on the floor of an open-z box
-  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n32\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 6\n";
-  o << "ITEM: ATOMS id x y z radius\n";
-  int id = 1;
-  for (int k = 0; k < 2; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) o << id++ << " " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
   const std::string dir = fresh_temp_dir("thin");
-  write_text(dir + "/thin.dump", o.str());
+  write_text(dir + "/thin.dump", sc_column_dump(2, 6));  // two layers on the floor
   auto r = run_command(tool_path("voro-analyze") + " " + dir + "/thin.dump --bulk 2 --json - --per-particle " + dir +
                        "/out.csv");
   EXPECT_EQ(r.exit_code, 3);
@@ -531,15 +524,8 @@ double field(const std::vector<std::vector<std::string>>& rows, std::size_t row,
 // inside and 5 in the two end layers (no floor contacts in a dump), q6 = 1/sqrt 8 inside, no
 // crystalline sphere; the end layers' cells are clipped at the box walls.
 TEST(VoroAnalyzeCli, HeightProfileOfASimpleCubicColumn) {
-  std::ostringstream o;
-  o << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n128\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 8\n";
-  o << "ITEM: ATOMS id x y z radius\n";
-  int id = 1;
-  for (int k = 0; k < 8; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) o << id++ << " " << i + 0.5 << " " << j + 0.5 << " " << k + 0.5 << " 0.5\n";
   const std::string dir = fresh_temp_dir("profile");
-  write_text(dir + "/col.dump", o.str());
+  write_text(dir + "/col.dump", sc_column_dump(8, 8));
   auto r = run_command(tool_path("voro-analyze") + " " + dir + "/col.dump --compute volumes,contacts,order --profile " +
                        dir + "/p.csv -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -495,7 +495,7 @@ void report(const Cli& c, const analysis::AnalysisOptions& ao, const std::vector
     if (!c.omega_s_table.empty())
       structure::write_omega_s_table(c.omega_s_table, kept.result.structure.omega_s, header, c.force);
     if (!c.profile.empty())
-      analysis::write_profile(c.profile, s, analysis::height_profile(s, kept.result, ao, c.profile_slab), header,
+      analysis::write_profile(c.profile, analysis::height_profile(s, kept.result, ao, c.profile_slab), header,
                               c.force);
   }
   if (!c.json.empty()) write_json_file(c.json, analysis::summary_json(rows), c.force);

@@ -115,42 +115,30 @@ void init_analysis(py::module_& m) {
       .def("height_profile",
            [](const Frame& f, double slab) {
              const auto slabs = analysis::height_profile(*f.snapshot, f.result, f.options, slab);
-             const std::size_t n = slabs.size();
-             std::vector<double> z_lo(n), z_hi(n), phi(n), phi_cells(n), omega(n), z(n), z_err(n), q6(n), xtal(n);
-             std::vector<double> count(n), in_region(n), n_z(n);
-             for (std::size_t g = 0; g < n; ++g) {
-               const auto& p = slabs[g];
-               z_lo[g] = p.z_lo;
-               z_hi[g] = p.z_hi;
-               count[g] = static_cast<double>(p.n);
-               in_region[g] = static_cast<double>(p.n_region);
-               phi[g] = p.phi;
-               phi_cells[g] = p.cells.phi_cells;
-               omega[g] = p.cells.omega;
-               z[g] = p.z.Z;
-               z_err[g] = p.z.Z_err;
-               n_z[g] = static_cast<double>(p.z.n_counted);
-               q6[g] = p.order.q6_mean;
-               xtal[g] = p.order.crystalline_fraction;
-             }
              py::dict d;
-             d["z_lo"] = owned(std::move(z_lo));
-             d["z_hi"] = owned(std::move(z_hi));
-             d["n"] = owned(std::move(count));
-             d["n_region"] = owned(std::move(in_region));
-             d["phi"] = owned(std::move(phi));
+             auto column = [&](const char* name, auto get) {
+               std::vector<double> v(slabs.size());
+               for (std::size_t g = 0; g < slabs.size(); ++g) v[g] = static_cast<double>(get(slabs[g]));
+               d[name] = owned(std::move(v));
+             };
+             using Slab = analysis::ProfileSlab;
+             column("z_lo", [](const Slab& p) { return p.z_lo; });
+             column("z_hi", [](const Slab& p) { return p.z_hi; });
+             column("n", [](const Slab& p) { return p.n; });
+             column("n_region", [](const Slab& p) { return p.n_region; });
+             column("phi", [](const Slab& p) { return p.phi; });
              if (f.result.has_cells) {
-               d["phi_cells"] = owned(std::move(phi_cells));
-               d["omega"] = owned(std::move(omega));
+               column("phi_cells", [](const Slab& p) { return p.cells.phi_cells; });
+               column("omega", [](const Slab& p) { return p.cells.omega; });
              }
              if (f.result.has_structure && f.result.structure.has_contacts) {
-               d["Z"] = owned(std::move(z));
-               d["Z_err"] = owned(std::move(z_err));
-               d["n_Z"] = owned(std::move(n_z));
+               column("Z", [](const Slab& p) { return p.z.Z; });
+               column("Z_err", [](const Slab& p) { return p.z.Z_err; });
+               column("n_Z", [](const Slab& p) { return p.z.n_counted; });
              }
              if (f.result.has_order) {
-               d["q6_mean"] = owned(std::move(q6));
-               d["crystalline_fraction"] = owned(std::move(xtal));
+               column("q6_mean", [](const Slab& p) { return p.order.q6_mean; });
+               column("crystalline_fraction", [](const Slab& p) { return p.order.crystalline_fraction; });
              }
              return d;
            },

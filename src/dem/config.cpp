@@ -176,9 +176,10 @@ const std::vector<KeyRow>& rows() {
         "low for this long (a longest hop: 2 sqrt(2 (H + 2 r_p) / g_sim), pile to lid and back)",
         [](DemConfig& c, double x, const std::string& w) { c.stall_time = positive(x, w, "stall-time"); });
     num("rest-window", "s", "H/(2 U0)", "network rule: at rest also when, all spheres in, every "
-        "sphere touches something, no contact is at a sliding, rolling or twisting limit and "
-        "the set of touching pairs has not changed for this long (the spheres then only ring "
-        "elastically about a final network); 0: off, the speed rule alone",
+        "sphere touches something, no contact is at a sliding or rolling limit and the set of "
+        "touching pairs has not changed for this long (the spheres then only ring "
+        "elastically about a final network; a contact slipping at its twisting limit only "
+        "spins a sphere about its normal and moves no centre); 0: off, the speed rule alone",
         [](DemConfig& c, double x, const std::string& w) { c.rest_window = non_negative(x, w, "rest-window"); });
     num("freeze-depth", "r_p", "0 (off)", "work-skipping: at every check, resting spheres more than "
         "this below the lowest moving sphere are frozen (not integrated, frozen pairs skipped) "
@@ -188,7 +189,7 @@ const std::vector<KeyRow>& rows() {
         "since the previous check is moving",
         [](DemConfig& c, double x, const std::string& w) { c.freeze_displacement = positive(x, w, "freeze-displacement"); });
     word("pile-sleep", "on", "work-skipping after the last injection: while the pile is at "
-         "rest by the stop rule (no contact at a limit, and its spheres below --rest-speed and "
+         "rest by the stop rule (no contact at a sliding or rolling limit, and its spheres below --rest-speed and "
          "its mean kinetic energy below --rest-energy, or its touching pairs the same for "
          "--rest-window) and only spheres that have not landed move, far "
          "above it, the pile is not integrated; it wakes, exactly as it slept, before any of "

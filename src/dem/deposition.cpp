@@ -112,7 +112,12 @@ void Deposition::check_stall(double distance) {
 }
 
 namespace {
-constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling | kContactTwisting;
+// The limits at which a contact moves the spheres' centres. A contact slipping at its
+// twisting limit only turns a sphere about the contact normal: no centre moves and no
+// contact changes (spin that turns a sphere against another contact meets that contact's
+// rolling or sliding limit), so it does not keep a network from settling; at mu_f = 1e-4
+// one such spinning sphere would hold a run for ~1e7 steps (src/dem/README.md).
+constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling;
 }  // namespace
 
 void Deposition::track_network(CheckContacts& contacts) {
@@ -201,8 +206,8 @@ void Deposition::update_sleep(CheckContacts& contacts) {
     if (clearance(pile) <= sleep_reach()) e.wake_all();
     return;
   }
-  // No contact at a sliding, rolling or twisting limit (track_network ran at this check and
-  // then also found the pile).
+  // No contact at a sliding or rolling limit (track_network ran at this check and then also
+  // found the pile).
   if (!network_quiet_) return;
   const std::vector<std::uint8_t>& pile = network_pile_;
   std::size_t held = 0, moving = 0;

@@ -18,16 +18,17 @@
 // Stop rule (checked every check_every steps): all N injected AND max |v| < rest_speed U0
 // AND max |omega| r < rest_speed U0 AND mean kinetic energy (translation + rotation)
 // < rest_energy (1/2) m U0^2 -> "at rest" (speed rule); or, all N injected, every sphere
-// held by the floor through contacts, none at a sliding, rolling or twisting limit, and the
-// same touching pairs for rest_window -> "at rest" (network rule: what is left is elastic
-// ringing about a final network); otherwise max_steps -> "step limit",
+// held by the floor through contacts, none at a sliding or rolling limit, and the same
+// touching pairs for rest_window -> "at rest" (network rule: what is left is elastic
+// ringing about a final network, and spin about a contact normal slipping at the twisting
+// limit, which moves no centre); otherwise max_steps -> "step limit",
 // max_time -> "time limit", and "stalled" when a sphere has waited stall_time to be
 // injected, or when, once all are in, the distance to rest (the largest of the three
 // ratios above) has made no new low (1 % below the lowest so far) for stall_time.
 //
 // Sleeping pile (once all N are in, pile_sleep on): when the spheres held by the floor are
 // at rest by the speed limits above, or by the network rule's (their network settled), with
-// no contact at a limit, and every other sphere is far above them, they are frozen as they
+// no contact at a sliding or rolling limit, and every other sphere is far above them, they are frozen as they
 // are (Engine::freeze) until one of those comes within reach; src/dem/README.md, "The sleeping pile".
 #pragma once
 #include <cmath>
@@ -116,7 +117,7 @@ class Deposition {
     }
   };
   /// Follows the contact network at a check once all spheres are in: whether a contact is
-  /// at a limit, whether every sphere is held by the floor, since when the touching pairs
+  /// at a sliding or rolling limit, whether every sphere is held by the floor, since when the touching pairs
   /// have been the same (none at a limit throughout).
   void track_network(CheckContacts& contacts);
   /// The same pairs, none at a limit, for rest_window (as of the last track_network).
@@ -145,7 +146,7 @@ class Deposition {
   std::uint64_t network_hash_ = 0;  // hash of the sorted contact pairs at the last check
   double network_since_ = -1;       // since when that network has held, still (s); -1: not
   bool network_rest_ = false;       // the run came to rest by the network rule
-  bool network_quiet_ = false;      // last check: no contact at a limit (not checkpointed:
+  bool network_quiet_ = false;      // last check: no sliding or rolling limit (not checkpointed:
   bool network_held_ = false;       //   recomputed at every check before use)
   std::vector<std::uint8_t> network_pile_;  // held_by_floor() of that check, when quiet
   std::int64_t sleeps_ = 0;         // times the pile fell asleep

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <unistd.h>
@@ -636,6 +637,73 @@ TEST(Deposition, NetworkRuleStopsOnTheNetworkTheSpeedRuleReachesLater) {
               "%.3g r_p (one or two)\n", moved, swung);
   // Its window: the network had held for rest_window when it stopped (no later change).
   EXPECT_GE(net.engine().time(), net.derived().rest_window);
+}
+
+namespace {
+// One sphere deposited at mu_f = 1e-4; at the first check at which it touches the floor it
+// is given the velocity `v` and a spin about the floor's normal of surface speed `spin`
+// (omega r, m/s). Returns the run (stopped) and the limit flags its contact showed at the
+// checks after the kick.
+struct KickedSphere {
+  std::unique_ptr<Deposition> run;
+  std::uint32_t flags_seen = 0;
+};
+KickedSphere kicked_sphere(const Vec3& v, double spin) {
+  DemConfig c = small(1);
+  c.mu_f = 1e-4;
+  c.height_radii = 10;
+  c.max_steps = 5000000;
+  KickedSphere out{std::make_unique<Deposition>(c)};
+  Deposition& d = *out.run;
+  bool kicked = false;
+  d.run([&](Deposition& dep) {
+    const auto cs = dep.engine().contacts();
+    if (!kicked && !cs.empty()) {
+      dep.engine().set_velocity(0, v);
+      dep.engine().set_angular_velocity(0, Vec3(0, 0, spin / dep.derived().r_p));
+      kicked = true;
+    } else if (kicked) {
+      for (const pack::Contact& ct : cs) out.flags_seen |= ct.flags;
+    }
+  });
+  EXPECT_TRUE(kicked);
+  return out;
+}
+}  // namespace
+
+TEST(Deposition, NetworkRuleStopsWhileASphereSpinsAboutItsContactNormal) {
+  // Spin about a contact's normal slips at the twisting limit, but it moves no centre and
+  // changes no contact; near mu_f = 1e-4 only that friction brakes it (a campaign packing
+  // waited ~1e7 steps on one such sphere). The network rule stops on the unchanged network
+  // with the sphere still spinning, its contact at the twisting limit.
+  const double u0 = DemConfig{}.u0, v_rest = DemConfig{}.rest_speed * u0;
+  auto spin = kicked_sphere(Vec3::Zero(), 50 * v_rest);
+  const double r = spin.run->engine().radii()[0];
+  Deposition& s = *spin.run;
+  ASSERT_EQ(s.status(), StopReason::AtRest);
+  EXPECT_STREQ(s.rest_rule(), "network");
+  EXPECT_TRUE(spin.flags_seen & pack::kContactTwisting);
+  const auto cs = s.engine().contacts();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_TRUE(cs[0].flags & pack::kContactTwisting);  // still slipping when the run stopped
+  const double spin_left = s.engine().angular_velocities()[0].z() * r;
+  EXPECT_GT(spin_left, 10 * v_rest);  // far from the speed rule's limit
+  std::printf("spinning sphere: at rest by the %s rule after %lld steps, still spinning at "
+              "%.3g x the rest speed\n",
+              s.rest_rule(), static_cast<long long>(s.engine().steps()), spin_left / v_rest);
+
+  // Sliding at the limit moves the centre: the rule waits until the slide is over.
+  auto slide = kicked_sphere(Vec3(0.2 * u0, 0, 0), 0);
+  Deposition& d = *slide.run;
+  ASSERT_EQ(d.status(), StopReason::AtRest);
+  EXPECT_TRUE(slide.flags_seen & (pack::kContactSliding | pack::kContactRolling));
+  // The same run up to the kick; the slide outlasts the spinning sphere's stop by many
+  // windows and ends by the speed rule (its contact slips at the limit to the end).
+  EXPECT_STREQ(d.rest_rule(), "speed");
+  EXPECT_GT(d.engine().time() - s.engine().time(), 5 * d.derived().rest_window);
+  std::printf("sliding sphere: at rest by the %s rule %.3g s (%.3g windows) after the spinning one\n",
+              d.rest_rule(), d.engine().time() - s.engine().time(),
+              (d.engine().time() - s.engine().time()) / d.derived().rest_window);
 }
 
 #include "stability_case.h"

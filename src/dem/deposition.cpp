@@ -110,7 +110,11 @@ void Deposition::check_stall(double distance) {
 }
 
 namespace {
-constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling | kContactTwisting;
+// The limits at which a contact moves the spheres' centres. A contact slipping at its
+// twisting limit only turns a sphere about the contact normal: no centre moves and no
+// contact changes, so it does not keep a network from settling (main's rule since
+// 2026-12-25; the campaign's packings that finish after this commit stop by it).
+constexpr std::uint32_t kAtLimit = kContactSliding | kContactRolling;
 }  // namespace
 
 void Deposition::track_network(CheckContacts& contacts) {

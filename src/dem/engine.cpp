@@ -101,6 +101,7 @@ std::size_t Engine::add_particle(const Vec3& x, const Vec3& v, double radius, co
   inv_i_.push_back(fixed ? 0.0 : 1.0 / (0.4 * m_.back() * radius * radius));  // I = 2/5 m r^2
   frozen_.push_back(0);
   wall_state_.emplace_back();
+  wall_touching_.push_back(0);
   wall_out_.push_back({Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   // A sphere injected far from all others joins the list with an empty row: injections
   // then cost no rebuild (one per injection was the largest part of a deposition's
@@ -273,10 +274,12 @@ void Engine::build_neighbours() {
     // ~1 MB of states was the largest serial part of a rebuild).
     new_nbr_.resize(new_start_[n]);
     new_state_.resize(new_start_[n]);
+    new_touching_.resize(new_start_[n]);
     out_.resize(new_start_[n]);
   }  // implicit barrier
   std::copy(mine.begin(), mine.end(), new_nbr_.begin() + new_start_[i0]);
   std::fill(new_state_.begin() + new_start_[i0], new_state_.begin() + new_start_[i1], PairState{});
+  std::fill(new_touching_.begin() + new_start_[i0], new_touching_.begin() + new_start_[i1], 0);
   std::fill(out_.begin() + new_start_[i0], out_.begin() + new_start_[i1],
             PairOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   // Carry the history of existing entries over (merge of sorted rows). Active contacts are
@@ -288,17 +291,18 @@ void Engine::build_neighbours() {
     std::uint32_t b = new_start_[i], be = new_start_[i + 1];
     while (a < ae && b < be) {
       if (nbr_[a] < new_nbr_[b]) {
-        lost |= state_[a].active != 0;
+        lost |= touching_[a] != 0;
         ++a;
       } else if (nbr_[a] > new_nbr_[b]) {
         ++b;
       } else {
         new_state_[b] = state_[a];
+        new_touching_[b] = touching_[a];
         ++a;
         ++b;
       }
     }
-    while (a < ae) lost |= state_[a++].active != 0;
+    while (a < ae) lost |= touching_[a++] != 0;
   }
   if (lost) {
 #pragma omp critical(pack_dem_lost_contact)
@@ -315,6 +319,7 @@ void Engine::finish_rebuild() {
   row_start_.swap(new_start_);
   nbr_.swap(new_nbr_);
   state_.swap(new_state_);  // out_ was sized and zeroed with the rows
+  touching_.swap(new_touching_);
   // Transposed index for the deterministic per-particle sums.
   col_start_.assign(n + 1, 0);
   for (std::uint32_t j : nbr_) ++col_start_[j + 1];
@@ -379,8 +384,8 @@ void Engine::split_pair_rows() {
   work.assign(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     double w = 2;
-    for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) w += state_[e].active ? 21 : 1;
-    if (s_.floor && wall_state_[i].active) w += 40;
+    for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) w += touching_[e] ? 21 : 1;
+    if (s_.floor && wall_touching_[i]) w += 40;
     work[i + 1] = work[i] + w;
   }
   pair_split_.assign(nt + 1, n);
@@ -396,7 +401,6 @@ void Engine::split_pair_rows() {
 void Engine::form_contact(PairState& st, double ri, double rj, double inv_mi, double inv_mj,
                           const PairCoefficients& c) const {
   st = PairState{};
-  st.active = 1;
   st.r_eff = k::reduced_radius(ri, rj);
   const double inv = inv_mi + inv_mj;
   st.m_eff = inv > 0 ? 1.0 / inv : 0.0;  // two fixed spheres: no dynamics, no damping
@@ -552,13 +556,14 @@ void Engine::pair_loop(bool team) {
     for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
       const std::uint32_t j = nbr_[e];
       if (fi && frozen_[j]) continue;  // both frozen: history and last force kept
-      PairState& st = state_[e];
       const Vec3 d = min_image(x_[j] - x_[i]);
       const double r2 = d.squaredNorm();
       const double sum_r = r_[i] + r_[j];
-      if (!st.active) {
+      PairState& st = state_[e];  // not read for the entries that do not touch
+      if (!touching_[e]) {
         if (r2 >= sum_r * sum_r) continue;  // not touching: contacts form at delta = 0
         form_contact(st, r_[i], r_[j], inv_m_[i], inv_m_[j], pp_);
+        touching_[e] = 1;
       }
       PairInput in;
       const double r = std::sqrt(r2);
@@ -571,7 +576,7 @@ void Engine::pair_loop(bool team) {
       PairOut& o = out_[e];
       if (!contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pp_, dt, st, o.force, o.torque_i,
                                                            o.torque_j))
-        continue;
+        touching_[e] = 0;  // broken (state reset)
     }
   };
   if (n_frozen_ > 0) {  // the rows that hold a particle not frozen, in equal shares
@@ -596,10 +601,11 @@ void Engine::wall_loop(bool team) {
   auto contact = [&](std::size_t i) {  // live spheres only (update_live)
     PairState& st = wall_state_[i];
     const double delta = r_[i] - x_[i][2];
-    if (!st.active) {
+    if (!wall_touching_[i]) {
       if (delta <= 0) return;
       // Sphere on a plane: R = r_i, m_eff = m_i.
       form_contact(st, r_[i], INFINITY, inv_m_[i], 0.0, pw_);
+      wall_touching_[i] = 1;
     }
     PairInput in;
     in.n = nw;
@@ -609,8 +615,9 @@ void Engine::wall_loop(bool team) {
     in.w_rel = w_[i];
     in.v_rel = v_[i] + (in.l_i * w_[i]).cross(nw);
     PairOut& o = wall_out_[i];
-    contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pw_, dt, st, o.force, o.torque_i,
-                                                    o.torque_j);
+    if (!contact_law<kAdh, kDamp, kSlide, kRoll, kTwist>(in, pw_, dt, st, o.force, o.torque_i,
+                                                         o.torque_j))
+      wall_touching_[i] = 0;  // broken (state reset)
   };
   if (n_frozen_ > 0) {
     std::size_t k0 = 0, k1 = live_.size();
@@ -652,18 +659,18 @@ void Engine::accumulate(std::size_t i) {
   Vec3 f = Vec3::Zero(), t = Vec3::Zero();
   // Fixed order: own row, then the column, then the floor, then body forces.
   for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e)
-    if (state_[e].active) {
+    if (touching_[e]) {
       f += out_[e].force;
       t += out_[e].torque_i;
     }
   for (std::uint32_t q = col_start_[i]; q < col_start_[i + 1]; ++q) {
     const std::uint32_t e = col_entry_[q];
-    if (state_[e].active) {
+    if (touching_[e]) {
       f -= out_[e].force;
       t += out_[e].torque_j;
     }
   }
-  if (s_.floor && wall_state_[i].active) {
+  if (s_.floor && wall_touching_[i]) {
     f += wall_out_[i].force;
     t += wall_out_[i].torque_i;
   }
@@ -846,11 +853,11 @@ std::vector<std::uint8_t> Engine::held_by_floor() const {
   };
   auto unite = [&](std::uint32_t i, std::uint32_t j) { root[find(i)] = find(j); };
   for (std::size_t i = 0; i < n; ++i)
-    if (wall_state_[i].active) unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n));
+    if (wall_touching_[i]) unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n));
   if (row_start_.size() == n + 1)
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e)
-        if (state_[e].active) unite(static_cast<std::uint32_t>(i), nbr_[e]);
+        if (touching_[e]) unite(static_cast<std::uint32_t>(i), nbr_[e]);
   std::vector<std::uint8_t> held(n);
   const std::uint32_t floor = find(static_cast<std::uint32_t>(n));
   for (std::size_t i = 0; i < n; ++i) held[i] = find(static_cast<std::uint32_t>(i)) == floor ? 1 : 0;
@@ -899,13 +906,13 @@ std::vector<Contact> Engine::contacts() const {
   if (!forces_valid_) return out;
   for (std::size_t i = 0; i < x_.size(); ++i) {
     for (std::uint32_t e = row_start_[i]; e < row_start_[i + 1]; ++e) {
-      if (!state_[e].active) continue;
+      if (!touching_[e]) continue;
       const std::uint32_t j = nbr_[e];
       const Vec3 d = min_image(x_[j] - x_[i]);
       const double r = d.norm(), delta = r_[i] + r_[j] - r;
       fill(i, j, d / r, delta, r_[i] - 0.5 * delta, state_[e], out_[e]);
     }
-    if (s_.floor && wall_state_[i].active) {
+    if (s_.floor && wall_touching_[i]) {
       const double delta = r_[i] - x_[i][2];
       fill(i, kWallIndex, Vec3(0, 0, -1), delta, r_[i] - delta, wall_state_[i], wall_out_[i]);
     }
@@ -917,7 +924,7 @@ std::vector<Contact> Engine::contacts() const {
 namespace {
 // The last byte is the format: 5 added the contact age, 6 the JKR root and dashpot, 7 the
 // scaled overlap's factor 1 / (6^(1/3) delta_C) in place of delta_C.
-constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '7'};
+constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '8'};
 template <class T>
 void put(std::ostream& o, const T& v) {
   o.write(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -960,8 +967,8 @@ void Engine::save(std::ostream& o) const {
   put(o, flags);
   put_vec(o, x_); put_vec(o, v_); put_vec(o, w_); put_vec(o, f_); put_vec(o, t_);
   put_vec(o, fext_); put_vec(o, text_); put_vec(o, r_); put_vec(o, m_); put_vec(o, inv_m_); put_vec(o, inv_i_);
-  put_vec(o, row_start_); put_vec(o, nbr_); put_vec(o, state_); put_vec(o, out_);
-  put_vec(o, col_start_); put_vec(o, col_entry_); put_vec(o, wall_state_);
+  put_vec(o, row_start_); put_vec(o, nbr_); put_vec(o, state_); put_vec(o, touching_); put_vec(o, out_);
+  put_vec(o, col_start_); put_vec(o, col_entry_); put_vec(o, wall_state_); put_vec(o, wall_touching_);
   put_vec(o, wall_out_); put_vec(o, x_ref_); put_vec(o, frozen_); put_vec(o, x_check_);
 }
 
@@ -997,15 +1004,16 @@ void Engine::load(std::istream& in, const std::string& where) {
   get_vec(in, f_, where); get_vec(in, t_, where); get_vec(in, fext_, where); get_vec(in, text_, where);
   get_vec(in, r_, where); get_vec(in, m_, where); get_vec(in, inv_m_, where);
   get_vec(in, inv_i_, where); get_vec(in, row_start_, where); get_vec(in, nbr_, where);
-  get_vec(in, state_, where); get_vec(in, out_, where); get_vec(in, col_start_, where);
-  get_vec(in, col_entry_, where); get_vec(in, wall_state_, where);
-  get_vec(in, wall_out_, where); get_vec(in, x_ref_, where); get_vec(in, frozen_, where);
+  get_vec(in, state_, where); get_vec(in, touching_, where); get_vec(in, out_, where);
+  get_vec(in, col_start_, where); get_vec(in, col_entry_, where); get_vec(in, wall_state_, where);
+  get_vec(in, wall_touching_, where); get_vec(in, wall_out_, where); get_vec(in, x_ref_, where); get_vec(in, frozen_, where);
   get_vec(in, x_check_, where);
   n_frozen_ = static_cast<std::size_t>(std::count(frozen_.begin(), frozen_.end(), 1));
   const std::size_t n = x_.size();
   if (v_.size() != n || r_.size() != n || wall_state_.size() != n ||
-      frozen_.size() != n || (!row_start_.empty() && row_start_.size() != n + 1) ||
-      state_.size() != nbr_.size())
+      wall_touching_.size() != n || frozen_.size() != n ||
+      (!row_start_.empty() && row_start_.size() != n + 1) || state_.size() != nbr_.size() ||
+      touching_.size() != nbr_.size())
     throw InputError(where + ": checkpoint corrupt (inconsistent array sizes)");
   update_live();
 }

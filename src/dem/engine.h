@@ -46,7 +46,9 @@ struct PairState {
   double age = 0;                  // time the contact's law has been integrated (s): its age,
                                    // less any time its spheres slept (resting caps depend on it)
   std::uint32_t flags = 0;         // ContactFlag bits of the last step
-  std::uint8_t active = 0;         // 1 while the contact exists (hysteresis kept here)
+  // Whether the contact exists (the hysteresis) is not here but in the engine's touching
+  // masks beside the states: most list entries do not touch, and the loops that only ask
+  // that read a byte instead of this entry's cache lines.
 };
 
 /// Diagnostics of the state (read-only).
@@ -273,9 +275,11 @@ class Engine {
   // Neighbour list (CSR over i, entries j > i in increasing order).
   std::vector<std::uint32_t> row_start_, nbr_;
   std::vector<PairState> state_;
+  std::vector<std::uint8_t> touching_;  // per list entry: 1 while its contact exists
   std::vector<PairOut> out_;
   std::vector<std::uint32_t> col_start_, col_entry_;  // transposed: entries with j == col
   std::vector<PairState> wall_state_;
+  std::vector<std::uint8_t> wall_touching_;  // per sphere: 1 while its floor contact exists
   std::vector<PairOut> wall_out_;
   std::vector<Vec3> x_ref_;  // positions at the last rebuild
   // Work arrays of the rebuild, kept between rebuilds (no allocation per rebuild).
@@ -288,6 +292,7 @@ class Engine {
   std::vector<std::uint32_t> fill_;  // fill cursors of the counting sorts
   std::vector<double> split_work_;   // cumulative row work (split_pair_rows)
   std::vector<PairState> new_state_;
+  std::vector<std::uint8_t> new_touching_;
   std::vector<std::vector<std::uint32_t>> rows_;  // per thread: its rows, concatenated
   std::vector<std::size_t> pair_split_;  // thread t's pair rows: [split[t], split[t + 1])
   bool lost_contact_ = false;  // a rebuild dropped an active contact (InternalError after)

@@ -255,16 +255,16 @@ TEST(Checkpoint, ResumeIsBitIdentical) {
   EXPECT_GT(a.contacts().size(), 0u);
   std::stringstream bad("not a checkpoint");
   EXPECT_THROW(c.load(bad, "bad.ck"), pack::InputError);
-  // A checkpoint of another format (here the one before the contact state held the scaled
-  // overlap's factor instead of delta_C) is named as such, not as garbage.
+  // A checkpoint of another format (here the one before the touching masks were stored
+  // beside the contact states) is named as such, not as garbage.
   std::string old = ck.str();
-  old[7] = '6';
+  old[7] = '7';
   std::stringstream older(old);
   try {
     c.load(older, "old.ck");
     FAIL() << "an older format was read";
   } catch (const pack::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("old.ck: checkpoint of another dem-pack version (format 6"),
+    EXPECT_NE(std::string(e.what()).find("old.ck: checkpoint of another dem-pack version (format 7"),
               std::string::npos) << e.what();
   }
 }

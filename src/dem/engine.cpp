@@ -923,7 +923,8 @@ std::vector<Contact> Engine::contacts() const {
 // ---------------------------------------------------------------- checkpoints
 namespace {
 // The last byte is the format: 5 added the contact age, 6 the JKR root and dashpot, 7 the
-// scaled overlap's factor 1 / (6^(1/3) delta_C) in place of delta_C.
+// scaled overlap's factor 1 / (6^(1/3) delta_C) in place of delta_C, 8 the touching masks
+// beside the contact states.
 constexpr char kMagic[8] = {'P', 'K', 'D', 'E', 'M', 'C', 'K', '8'};
 template <class T>
 void put(std::ostream& o, const T& v) {

@@ -61,21 +61,16 @@ std::vector<CellStatistics> statistics(const Snapshot& s, const Cells& t, Group 
   for (std::size_t g = 0; g < ng; ++g) {
     CellStatistics& st = out[g];
     st.std_volume = st.n_cells > 1 ? std::sqrt(sq[g] / (static_cast<double>(st.n_cells) - 1)) : 0;
-    if (st.n_unbounded)
-      st.warnings.push_back(std::to_string(st.n_unbounded) +
-                            " cells in the region are unbounded along an open axis and were left out "
-                            "of the cell averages (use --bulk or --region to exclude the surface)");
-    if (st.n_clipped)
-      st.warnings.push_back(std::to_string(st.n_clipped) +
-                            " cells in the region were clipped at an open box wall; their volumes "
-                            "depend on the box (use --bulk or --region to exclude them)");
-    if (st.n_empty)
-      st.warnings.push_back(std::to_string(st.n_empty) +
-                            " particles in the region have an empty power cell (hidden by larger "
-                            "neighbours); counted with volume 0");
-    if (st.n_centre_outside)
-      st.warnings.push_back(std::to_string(st.n_centre_outside) +
-                            " particles in the region lie outside their own power cell");
+    auto warn = [&](std::size_t n, const char* what) {
+      if (n) st.warnings.push_back(std::to_string(n) + what);
+    };
+    warn(st.n_unbounded, " cells in the region are unbounded along an open axis and were left out "
+                         "of the cell averages (use --bulk or --region to exclude the surface)");
+    warn(st.n_clipped, " cells in the region were clipped at an open box wall; their volumes "
+                       "depend on the box (use --bulk or --region to exclude them)");
+    warn(st.n_empty, " particles in the region have an empty power cell (hidden by larger "
+                     "neighbours); counted with volume 0");
+    warn(st.n_centre_outside, " particles in the region lie outside their own power cell");
   }
   return out;
 }

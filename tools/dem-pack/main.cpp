@@ -14,6 +14,7 @@
 #include "core/errors.h"
 #include "core/json.h"
 #include "core/progress.h"
+#include "core/tool_options.h"
 #include "core/version.h"
 #include "dem/config.h"
 #include "dem/contact_model.h"
@@ -106,13 +107,8 @@ int main(int argc, char** argv) {
   po::options_description all;
   all.add(general).add(model);
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, all), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "dem-pack: %s (see --help)\n", e.what());
+  if (!parse_tool_options("dem-pack", argc, argv, all, po::positional_options_description(), vm))
     return kExitUsage;
-  }
   if (vm.count("help")) {
     std::cout << "Usage: dem-pack [options]\n"
                  "Deposits N adhesive frictional spheres (JKR + damping + sliding + rolling +\n"

@@ -16,6 +16,7 @@
 #include "core/command_line.h"
 #include "core/errors.h"
 #include "core/format.h"
+#include "core/tool_options.h"
 #include "core/version.h"
 #include "fits/driver.h"
 #include "fits/plot.h"
@@ -384,13 +385,7 @@ int main(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("input", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "fit-eos: " << e.what() << " (see --help)\n";
-    return kExitUsage;
-  }
+  if (!parse_tool_options("fit-eos", argc, argv, opts, pos, vm)) return kExitUsage;
   if (vm.count("help")) {
     std::cout << opts << kEpilog;
     return kExitOk;

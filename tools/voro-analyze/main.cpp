@@ -25,6 +25,7 @@
 #include "core/json.h"
 #include "core/progress.h"
 #include "core/tolerances.h"
+#include "core/tool_options.h"
 #include "core/version.h"
 #include "io/csv.h"
 #include "io/snapshot_io.h"
@@ -520,13 +521,7 @@ int main(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("input", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "voro-analyze: %s (see --help)\n", e.what());
-    return kExitUsage;
-  }
+  if (!parse_tool_options("voro-analyze", argc, argv, opts, pos, vm)) return kExitUsage;
   if (vm.count("help")) {
     std::cout << opts << kEpilog;
     return kExitOk;

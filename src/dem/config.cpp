@@ -31,6 +31,13 @@ double parse_number(const std::string& v, const std::string& where, const std::s
   return x;
 }
 
+// A switch: "on" or "off" (the message names the option, as before the config files had it).
+bool on_off(const std::string& v, const std::string& key) {
+  if (v != "on" && v != "off")
+    throw InputError("--" + key + ": expected 'on' or 'off', found '" + v + "'");
+  return v == "on";
+}
+
 double positive(double x, const std::string& where, const std::string& key) {
   if (!(x > 0)) throw InputError(where + ": '" + key + "' must be > 0, found " + format_exact(x));
   return x;
@@ -194,11 +201,7 @@ const std::vector<KeyRow>& rows() {
          "--rest-window) and only spheres that have not landed move, far "
          "above it, the pile is not integrated; it wakes, exactly as it slept, before any of "
          "them can reach it (src/dem/README.md, 'The sleeping pile'); not with --freeze-depth | off",
-         [](DemConfig& c, const std::string& v) {
-           if (v != "on" && v != "off")
-             throw InputError("--pile-sleep: expected 'on' or 'off', found '" + v + "'");
-           c.pile_sleep = v == "on";
-         });
+         [](DemConfig& c, const std::string& v) { c.pile_sleep = on_off(v, "pile-sleep"); });
     num("max-steps", "", "0 (none)", "step limit (a run stopped by it exits 7)",
         [](DemConfig& c, double x, const std::string& w) { c.max_steps = integer(x, w, "max-steps", 0); });
     num("max-time", "s", "0 (none)", "simulated-time limit (a run stopped by it exits 7)",
@@ -207,6 +210,10 @@ const std::vector<KeyRow>& rows() {
         [](DemConfig& c, double x, const std::string& w) { c.seed = static_cast<std::uint64_t>(integer(x, w, "seed", 0)); });
     num("threads", "", "1", "threads of the pair loop (results identical for any count)",
         [](DemConfig& c, double x, const std::string& w) { c.threads = static_cast<int>(integer(x, w, "threads", 1)); });
+    word("thread-balance", "on", "with --threads > 1: every 64 steps each thread's share of the "
+         "pair loop and of the particle updates follows its measured speed (results identical "
+         "either way; off = the fixed split, for benchmarks) | off",
+         [](DemConfig& c, const std::string& v) { c.thread_balance = on_off(v, "thread-balance"); });
     return t;
   }();
   return table;

@@ -74,6 +74,7 @@ struct DemConfig {
   double max_time = 0;            // simulated-time limit (s; 0: none)
   std::uint64_t seed = 1;
   int threads = 1;
+  bool thread_balance = true;     // shares of the threads follow their timings (Engine)
 
   /// Sets one input from text. `where` names the source for messages ("--mu-f",
   /// "run.cfg:12"). Throws InputError for an unknown key (listing the known ones) or a

@@ -39,6 +39,7 @@ Deposition::Deposition(const DemConfig& config) : config_(config), derived_(deri
   s.reduction = ms.reduction;
   engine_ = std::make_unique<Engine>(ms.particle, ms.wall, ms.particle_material,
                                      ms.wall_material, s);
+  if (!config_.thread_balance) engine_->fix_thread_shares({}, {});
 }
 
 void Deposition::try_insert() {

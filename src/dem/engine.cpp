@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <istream>
@@ -145,6 +146,12 @@ bool Engine::needs_rebuild() const {
     if ((x_[i] - x_ref_[i]).squaredNorm() > lim2) return true;
   return false;
 }
+
+namespace {
+double seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
 
 namespace {
 // The calling thread's place in the enclosing parallel region (0 of 1 outside one).
@@ -344,7 +351,20 @@ void Engine::team_block(std::size_t& i0, std::size_t& i1) const {
   }
 }
 
-void Engine::particle_block(std::size_t& i0, std::size_t& i1) const { equal_block(x_.size(), i0, i1); }
+void Engine::particle_block(std::size_t& i0, std::size_t& i1) const {
+  share_block(x_.size(), particle_cut_, i0, i1);
+}
+
+void Engine::share_block(std::size_t n, const std::vector<double>& cut, std::size_t& k0,
+                         std::size_t& k1) const {
+  const std::size_t nt = static_cast<std::size_t>(team_size()), t = static_cast<std::size_t>(team_rank());
+  if (cut.size() != nt + 1) return equal_block(n, k0, k1);
+  auto at = [&](std::size_t q) {
+    return q == nt ? n : static_cast<std::size_t>(std::llround(static_cast<double>(n) * cut[q]));
+  };
+  k0 = t == 0 ? 0 : at(t);
+  k1 = at(t + 1);
+}
 
 void Engine::equal_block(std::size_t n, std::size_t& k0, std::size_t& k1) const {
   const std::size_t nt = static_cast<std::size_t>(team_size()), t = static_cast<std::size_t>(team_rank());
@@ -379,7 +399,7 @@ void Engine::split_pair_rows() {
   // their work instead, in units of a list entry's distance test (set from per-thread
   // timings of a deposition at Ad 48, mu_f 10, 550 spheres): an active contact 20 more
   // (the contact law), a floor contact 40, a row 2.
-  const std::size_t n = row_start_.size() - 1, nt = static_cast<std::size_t>(std::max(1, s_.threads));
+  const std::size_t n = row_start_.size() - 1;
   std::vector<double>& work = split_work_;
   work.assign(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -388,14 +408,99 @@ void Engine::split_pair_rows() {
     if (s_.floor && wall_touching_[i]) w += 40;
     work[i + 1] = work[i] + w;
   }
-  pair_split_.assign(nt + 1, n);
+  place_pair_split();
+}
+
+void Engine::place_pair_split() {
+  const std::vector<double>& work = split_work_;
+  const std::size_t n = work.size() - 1, nt = static_cast<std::size_t>(std::max(1, s_.threads));
+  pair_split_.assign(nt + 1, x_.size());  // rows past n joined empty (add_particle)
   pair_split_[0] = 0;
   std::size_t i = 0;
   for (std::size_t t = 1; t < nt; ++t) {
-    const double target = work[n] * static_cast<double>(t) / static_cast<double>(nt);
+    const double share = pair_cut_.size() == nt + 1 ? pair_cut_[t] : static_cast<double>(t) / static_cast<double>(nt);
+    const double target = work[n] * share;
     while (i < n && work[i] < target) ++i;
     pair_split_[t] = i;
   }
+}
+
+void Engine::prepare_team() {
+  const std::size_t nt = static_cast<std::size_t>(s_.threads);
+  step_barrier_.reset(s_.threads);
+  phase_times_.assign(nt, PhaseTimes{});
+  if (pair_cut_.size() != nt + 1 || particle_cut_.size() != nt + 1) {  // equal shares to start
+    pair_cut_.resize(nt + 1);
+    for (std::size_t t = 0; t <= nt; ++t) pair_cut_[t] = static_cast<double>(t) / static_cast<double>(nt);
+    particle_cut_ = pair_cut_;
+    shares_fixed_ = false;  // fixed shares were for another thread count
+    if (!split_work_.empty()) place_pair_split();
+  }
+}
+
+void rebalance_shares(std::vector<double>& cut, const std::vector<double>& busy_seconds) {
+  // A thread's speed is its share over its busy time; the new shares are proportional to
+  // the speeds (equal times if the speeds hold), moved halfway there so that the noise of
+  // one window cannot swing them.
+  const std::size_t nt = busy_seconds.size();
+  if (cut.size() != nt + 1 || nt < 2) return;
+  std::vector<double> share(nt);
+  double speeds = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const double s = cut[t + 1] - cut[t], time = busy_seconds[t];
+    if (!(time > 0) || !(s > 0) || !std::isfinite(time)) return;  // no measurement: keep them
+    share[t] = s / time;
+    speeds += share[t];
+  }
+  constexpr double kMinShare = 0.1;  // no thread below a tenth of an equal share
+  double sum = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    share[t] = std::max(0.5 * (cut[t + 1] - cut[t]) + 0.5 * share[t] / speeds,
+                        kMinShare / static_cast<double>(nt));
+    sum += share[t];
+  }
+  for (std::size_t t = 0; t < nt; ++t) cut[t + 1] = cut[t] + share[t] / sum;
+  cut[nt] = 1.0;
+}
+
+void Engine::balance_shares() {
+  // At ~370 ns between the two cores of a shared machine, equal particle blocks and the
+  // work model's pair blocks left each thread waiting 4-9 us per step: the model does not
+  // know which blocks read lines the other thread wrote (tools/dem-pack/README.md).
+  std::vector<double> pair(phase_times_.size()), particles(phase_times_.size());
+  for (std::size_t t = 0; t < phase_times_.size(); ++t) {
+    pair[t] = phase_times_[t].pair;
+    particles[t] = phase_times_[t].particles;
+    phase_times_[t].pair = phase_times_[t].particles = 0;
+  }
+  if (!shares_fixed_) {
+    rebalance_shares(pair_cut_, pair);
+    rebalance_shares(particle_cut_, particles);
+    if (!split_work_.empty()) place_pair_split();
+  }
+}
+
+void Engine::fix_thread_shares(std::vector<double> pair_cut, std::vector<double> particle_cut) {
+  auto valid = [&](const std::vector<double>& cut) {
+    if (cut.empty()) return true;
+    if (cut.size() != static_cast<std::size_t>(s_.threads) + 1 || cut.front() != 0 || cut.back() != 1)
+      return false;
+    for (std::size_t t = 0; t + 1 < cut.size(); ++t)
+      if (!(cut[t + 1] > cut[t])) return false;
+    return true;
+  };
+  if (!valid(pair_cut) || !valid(particle_cut))
+    throw InputError("thread shares: threads + 1 increasing fractions from 0 to 1 expected");
+  const std::size_t nt = static_cast<std::size_t>(s_.threads);
+  auto equal = [nt] {
+    std::vector<double> c(nt + 1);
+    for (std::size_t t = 0; t <= nt; ++t) c[t] = static_cast<double>(t) / static_cast<double>(nt);
+    return c;
+  };
+  pair_cut_ = pair_cut.empty() ? equal() : std::move(pair_cut);
+  particle_cut_ = particle_cut.empty() ? equal() : std::move(particle_cut);
+  shares_fixed_ = true;
+  if (!split_work_.empty()) place_pair_split();
 }
 
 void Engine::form_contact(PairState& st, double ri, double rj, double inv_mi, double inv_mj,
@@ -579,15 +684,12 @@ void Engine::pair_loop(bool team) {
         touching_[e] = 0;  // broken (state reset)
     }
   };
-  if (n_frozen_ > 0) {  // the rows that hold a particle not frozen, in equal shares
+  if (n_frozen_ > 0) {  // the rows that hold a particle not frozen, by the pair shares
     std::size_t k0 = 0, k1 = live_rows_.size();
-    if (team) equal_block(live_rows_.size(), k0, k1);
+    if (team) share_block(live_rows_.size(), pair_cut_, k0, k1);
     for (std::size_t k = k0; k < k1; ++k) row(live_rows_[k]);
   } else {
     for (std::size_t i = i0; i < i1; ++i) row(i);
-  }
-  if (team && !s_.floor) {
-#pragma omp barrier
   }
 }
 
@@ -621,15 +723,14 @@ void Engine::wall_loop(bool team) {
   };
   if (n_frozen_ > 0) {
     std::size_t k0 = 0, k1 = live_.size();
-    if (team) equal_block(live_.size(), k0, k1);
+    if (team) share_block(live_.size(), pair_cut_, k0, k1);
     for (std::size_t k = k0; k < k1; ++k) contact(live_[k]);
   } else {
     for (std::size_t i = i0; i < i1; ++i) contact(i);
   }
-  if (team) {
-#pragma omp barrier
-  }
 }
+
+void Engine::step_barrier() { step_barrier_.wait(team_rank(), team_size()); }
 
 namespace {
 // Dispatch on the five switches once per step: the composed law is a compile-time choice.
@@ -684,9 +785,16 @@ void Engine::accumulate(std::size_t i) {
 }
 
 void Engine::forces_in_team(bool team, double kick) {
+  const double start = team ? seconds_now() : 0;
   dispatch(pp_, [&]<bool A, bool D, bool S, bool R, bool T>() { pair_loop<A, D, S, R, T>(team); });
   if (s_.floor)
     dispatch(pw_, [&]<bool A, bool D, bool S, bool R, bool T>() { wall_loop<A, D, S, R, T>(team); });
+  if (team) {  // every pair output written before any sum reads it
+    PhaseTimes& mine = phase_times_[static_cast<std::size_t>(team_rank())];
+    mine.pair += seconds_now() - start;
+    step_barrier();
+    mine.since = seconds_now();
+  }
   // No barrier after the sums: the next drift of particle i (same thread, static
   // schedule) reads only its own force.
   for_live_in_team(team, [&](std::size_t i) {  // frozen spheres: no sum (update_live)
@@ -702,6 +810,7 @@ void Engine::compute_forces(double kick) {
   if (needs_rebuild()) build_neighbours();
   check_list();
   if (s_.threads > 1 && x_.size() >= parallel_min_) {
+    prepare_team();
 #pragma omp parallel num_threads(s_.threads)
     forces_in_team(true, kick);
   } else {
@@ -734,12 +843,21 @@ bool Engine::drift(std::size_t i) {  // live spheres only (update_live)
 void Engine::run_steps(std::int64_t steps, bool team) {
   const int tid = team ? team_rank() : 0;
   const double h = 0.5 * s_.dt;
+  PhaseTimes* mine = team ? &phase_times_[static_cast<std::size_t>(tid)] : nullptr;
+  if (team) mine->since = seconds_now();
+  int window = 0;
   for (std::int64_t k = 0; k < steps; ++k) {
     bool far = false;
     for_live_in_team(team, [&](std::size_t i) { far |= drift(i); });
     moved_far_[tid] = far ? 1 : 0;
     if (team) {
-#pragma omp barrier
+      mine->particles += seconds_now() - mine->since;  // the sums before and this drift
+      step_barrier();
+      if (++window == kBalanceSteps) {  // every thread counts the same steps
+        window = 0;
+        if (tid == 0) balance_shares();
+        step_barrier();
+      }
     }
     // Every thread reads the same flags: the same decision, no extra barrier.
     bool rebuild = rebuild_pending_;
@@ -767,6 +885,7 @@ void Engine::advance(std::int64_t steps) {
   const bool team = s_.threads > 1 && x_.size() >= parallel_min_;
   moved_far_.assign(team ? static_cast<std::size_t>(s_.threads) : 1, 0);
   if (team) {
+    prepare_team();
 #pragma omp parallel num_threads(s_.threads)
     run_steps(steps, true);
   } else {

@@ -12,6 +12,7 @@
 
 #include "core/errors.h"
 #include "core/snapshot.h"
+#include "core/spin_barrier.h"
 #include "core/vec3.h"
 #include "dem/contact_model.h"
 
@@ -59,6 +60,11 @@ struct EnergyReport {
   double max_surface_speed = 0;    // max |omega| r (m/s)
 };
 
+/// New cumulative shares `cut` (threads + 1 fractions from 0 to 1) from each thread's busy
+/// seconds in the last window: halfway to shares proportional to the threads' speeds
+/// (share / time), none below a tenth of an equal share. Unchanged if a time is not positive.
+void rebalance_shares(std::vector<double>& cut, const std::vector<double>& busy_seconds);
+
 class Engine {
  public:
   /// `particle_model` acts between particles, `wall_model` is mixed with it for the floor.
@@ -73,7 +79,8 @@ class Engine {
   /// One velocity-Verlet step (half kick, drift, forces, half kick).
   void step() { advance(1); }
   /// `steps` velocity-Verlet steps. With threads > 1 they run in one OpenMP region with
-  /// two barriers per step (after the drift, after the pair and floor loops); each thread
+  /// two barriers per step (after the drift, after the pair and floor loops; SpinBarrier,
+  /// a fifth of an OpenMP barrier's cost between distant cores); each thread
   /// integrates and sums the same particles (static schedule), so no barrier is needed
   /// between a particle's force sum and its next drift.
   void advance(std::int64_t steps);
@@ -86,6 +93,11 @@ class Engine {
   const EngineSettings& settings() const { return s_; }
   void set_gravity(const Vec3& g) { s_.gravity = g; }
   void set_threads(int t) { s_.threads = t < 1 ? 1 : t; }
+  /// Each thread's share of the work is rebalanced from its timings every 64 steps (the
+  /// numbers do not depend on it). For tests and benchmarks: fixed cumulative shares of
+  /// the pair phase and of the particle phase (threads + 1 increasing fractions from 0 to
+  /// 1; empty = equal shares), no rebalancing. Throws InputError for other vectors.
+  void fix_thread_shares(std::vector<double> pair_cut, std::vector<double> particle_cut);
   /// Below this many particles the loops run on one thread (the result is the same;
   /// only the overhead differs). Default 256.
   void set_parallel_threshold(std::size_t n) { parallel_min_ = n; }
@@ -182,7 +194,7 @@ class Engine {
   /// (the rows are shared among them) or alone; the list is the same for any thread count.
   void build_neighbours();
   void bin_particles();  // the cell grid of the rebuild (one thread)
-  void split_pair_rows();  // pair_split_ from the new list
+  void split_pair_rows();  // split_work_ and pair_split_ from the new list
   void finish_rebuild();  // swap in the new list, transposed index, references (one thread)
   /// The row of i (entries j > i inside the cutoff, increasing) appended to `row`.
   void neighbour_row(std::size_t i, std::vector<std::uint32_t>& row) const;
@@ -218,7 +230,7 @@ class Engine {
   void for_live_in_team(bool team, F&& body) {
     if (n_frozen_ == 0) return for_particles_in_team(team, /*wait=*/false, body);
     std::size_t k0 = 0, k1 = live_.size();
-    if (team) equal_block(live_.size(), k0, k1);
+    if (team) share_block(live_.size(), particle_cut_, k0, k1);
     for (std::size_t k = k0; k < k1; ++k) body(static_cast<std::size_t>(live_[k]));
   }
   /// The calling thread's equal share [k0, k1) of n items.
@@ -247,6 +259,15 @@ class Engine {
   /// light, young rows most of the particles; measured: 20 % of a two-thread step waiting.)
   void particle_block(std::size_t& i0, std::size_t& i1) const;
   void accumulate(std::size_t i);  // f_[i], t_[i] from the stored pair outputs
+  void step_barrier();  // the calling thread waits for its team (step_barrier_)
+  /// The calling thread's block [k0, k1) of n items under cumulative shares `cut`
+  /// (equal blocks while `cut` is not sized for the team).
+  void share_block(std::size_t n, const std::vector<double>& cut, std::size_t& k0,
+                   std::size_t& k1) const;
+  /// New shares from the last window's timings (one thread, between two barriers).
+  void balance_shares();
+  void place_pair_split();  // pair_split_ from split_work_ and pair_cut_
+  void prepare_team();      // barrier, timings and shares for a region of s_.threads
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
   void pair_loop(bool team);
   template <bool kAdh, bool kDamp, bool kSlide, bool kRoll, bool kTwist>
@@ -295,10 +316,24 @@ class Engine {
   std::vector<std::uint8_t> new_touching_;
   std::vector<std::vector<std::uint32_t>> rows_;  // per thread: its rows, concatenated
   std::vector<std::size_t> pair_split_;  // thread t's pair rows: [split[t], split[t + 1])
+  // Each thread's share of the pair phase (in split_pair_rows' work units) and of the
+  // particle phase (drift and sums, in particles), as cumulative fractions [0, ..., 1];
+  // rebalanced from the threads' timings every kBalanceSteps steps (balance_shares).
+  // Which thread does what changes no number: every entry and every particle's sum is
+  // computed the same way by any thread.
+  std::vector<double> pair_cut_, particle_cut_;
+  struct alignas(64) PhaseTimes {  // one thread's busy seconds in the current window
+    double pair = 0, particles = 0;
+    double since = 0;  // when its particle phase began (after the pair phase's barrier)
+  };
+  static constexpr int kBalanceSteps = 64;  // steps per timing window (~1-3 ms at N = 1000)
+  bool shares_fixed_ = false;  // fix_thread_shares: no rebalancing
+  std::vector<PhaseTimes> phase_times_;
   bool lost_contact_ = false;  // a rebuild dropped an active contact (InternalError after)
   double lid_ = INFINITY;  // reflecting lid (m)
   bool rebuild_pending_ = true;
   std::vector<unsigned char> moved_far_;  // per thread: a particle left half the skin
+  SpinBarrier step_barrier_;  // the two barriers of every step (reset before each region)
   bool forces_valid_ = false;
   bool has_fext_ = false;
   std::size_t parallel_min_ = 256;

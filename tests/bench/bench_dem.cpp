@@ -217,6 +217,8 @@ void bench_throughput(const std::string& root, std::int64_t steps, std::int64_t 
     DemConfig c2 = c;
     c2.threads = 2;
     const Throughput two = run_ours(c2, cs.steps, nullptr);
+    c2.thread_balance = false;  // the fixed split, to show what the balancing gains
+    const Throughput fixed = run_ours(c2, cs.steps, nullptr);
     double lmp_rate = -1, lmp_cpu = -1, lmp_ps = 0;
     if (lammps) {
       DemConfig cl = c;
@@ -238,6 +240,7 @@ void bench_throughput(const std::string& root, std::int64_t steps, std::int64_t 
     };
     row("dem-pack", 1, one);
     row("dem-pack", 2, two);
+    row("dem-pack --thread-balance off", 2, fixed);
     if (lammps) {
       if (lmp_rate > 0)
         std::printf("| %lld | lmp (LAMMPS, emitted input) | 1 | %lld | %.3g | %.2f | - | %.3f | 1x |\n",

@@ -19,6 +19,8 @@ using pack::dem::EngineSettings;
 using pack::dem::make_part;
 using pack::dem::Material;
 using pack::dem::Mechanism;
+using pack::InputError;
+using pack::dem::rebalance_shares;
 
 namespace {
 
@@ -323,7 +325,8 @@ struct DropResult {
   std::size_t contacts = 0;
   std::int64_t rebuilds = 0;
 };
-DropResult drop(double skin_radii, int threads) {
+DropResult drop(double skin_radii, int threads, std::vector<double> pair_cut = {},
+                std::vector<double> particle_cut = {}, bool fixed = false) {
   const auto m = model("jkr", 0.05, "tsuji", 0.5, "mindlin", 0.3, "sds", 2e-9, "marshall");
   EngineSettings s;
   s.box_x = s.box_y = 12 * kRadius;
@@ -332,6 +335,7 @@ DropResult drop(double skin_radii, int threads) {
   s.threads = threads;
   Engine e(m, m, kMat, kMat, s);
   e.set_parallel_threshold(0);  // a team of threads even while the box is nearly empty
+  if (fixed) e.fix_thread_shares(pair_cut, particle_cut);
   std::uint64_t seed = 12345;
   auto uniform = [&]() {
     seed = seed * 6364136223846793005ull + 1442695040888963407ull;
@@ -366,6 +370,63 @@ TEST(NeighbourList, SkinAndThreadsDoNotChangeTheTrajectory) {
       EXPECT_LT(r.rebuilds, ref.rebuilds);  // the larger skin is exercised
     }
   }
+}
+
+// Which thread integrates which sphere and computes which pair changes no bit either: the
+// shares are rebalanced from timings while a run goes on, so lopsided fixed shares (a
+// thread with a tenth of the pairs and nine tenths of the spheres, the reverse, three
+// threads) must give the one-thread trajectory.
+TEST(NeighbourList, ThreadSharesDoNotChangeTheTrajectory) {
+  const DropResult ref = drop(0.1, 1);
+  struct Case {
+    int threads;
+    std::vector<double> pair, particles;
+  };
+  for (const Case& c : {Case{2, {0, 0.1, 1}, {0, 0.9, 1}}, Case{2, {0, 0.9, 1}, {0, 0.1, 1}},
+                        Case{3, {0, 0.2, 0.3, 1}, {0, 0.7, 0.8, 1}}, Case{2, {}, {}}}) {
+    const DropResult r = drop(0.1, c.threads, c.pair, c.particles, true);
+    ASSERT_EQ(r.x.size(), ref.x.size());
+    for (std::size_t i = 0; i < r.x.size(); ++i) {
+      ASSERT_EQ(r.x[i], ref.x[i]) << c.threads << " threads, sphere " << i;
+      ASSERT_EQ(r.w[i], ref.w[i]) << c.threads << " threads, sphere " << i;
+    }
+  }
+}
+
+TEST(ThreadShares, RebalanceMovesHalfwayToEqualTimes) {
+  // Equal shares, thread 1 three times slower: speeds 0.5 and 1/6, shares 3/4 and 1/4 at
+  // equal times, halfway there 0.625 and 0.375.
+  std::vector<double> cut = {0, 0.5, 1};
+  rebalance_shares(cut, {1.0, 3.0});
+  EXPECT_NEAR(cut[1], 0.625, 1e-15);
+  EXPECT_EQ(cut[2], 1.0);
+  // Equal times: the shares stay.
+  rebalance_shares(cut, {2.0, 2.0});
+  EXPECT_NEAR(cut[1], 0.625, 1e-15);
+  // A thread that never finishes keeps a tenth of an equal share (here 0.05, then
+  // normalised), never zero.
+  for (int k = 0; k < 40; ++k) rebalance_shares(cut, {1.0, 1e9});
+  EXPECT_GT(1 - cut[1], 0.04);
+  EXPECT_LT(1 - cut[1], 0.06);
+  // No measurement (a zero, a NaN, a count mismatch): unchanged.
+  const std::vector<double> before = cut;
+  rebalance_shares(cut, {0.0, 1.0});
+  rebalance_shares(cut, {std::nan(""), 1.0});
+  rebalance_shares(cut, {1.0, 1.0, 1.0});
+  EXPECT_EQ(cut, before);
+}
+
+TEST(ThreadShares, FixedSharesAreChecked) {
+  const auto m = model("jkr", 0.05, "tsuji", 0.5, "mindlin", 0.3, "sds", 2e-9, "marshall");
+  EngineSettings s;
+  s.box_x = s.box_y = 12 * kRadius;
+  s.threads = 2;
+  Engine e(m, m, kMat, kMat, s);
+  EXPECT_NO_THROW(e.fix_thread_shares({0, 0.3, 1}, {}));
+  EXPECT_THROW(e.fix_thread_shares({0, 1}, {}), InputError);            // one thread's worth
+  EXPECT_THROW(e.fix_thread_shares({0, 0.6, 0.5}, {}), InputError);     // not ending at 1
+  EXPECT_THROW(e.fix_thread_shares({}, {0, 0, 1}), InputError);         // an empty share
+  EXPECT_THROW(e.fix_thread_shares({}, {0.1, 0.5, 1}), InputError);     // not from 0
 }
 
 // A sphere added far from every other joins the list without a rebuild; one added within

@@ -232,6 +232,14 @@ TEST(Config, UnknownKeyAndBadValueMessagesNameThePlace) {
   } catch (const pack::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("--mu-f: 'mu-f' expects a number, found 'abc'"), std::string::npos) << e.what();
   }
+  try {
+    c.set("thread-balance", "yes", "--thread-balance");
+    FAIL();
+  } catch (const pack::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--thread-balance: expected 'on' or 'off', found 'yes'"), std::string::npos) << e.what();
+  }
+  c.set("thread-balance", "off", "--thread-balance");
+  EXPECT_FALSE(c.thread_balance);
   const std::string dir = tmpdir("cfg");
   std::ofstream(dir + "/bad.cfg") << "# comment\nmu-f = 0.1\nad 8\n";
   try {

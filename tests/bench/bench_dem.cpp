@@ -194,8 +194,8 @@ void bench_throughput(const std::string& root, std::int64_t steps, std::int64_t 
   const ParallelProbe probe = probe_two_cores();
   if (probe.round_trip_ns > 0)
     std::printf("Two cores here: a cache line's round trip between two threads %.0f ns, an empty "
-                "barrier of two OpenMP threads %.2f us (two threads scaled 1.8x at ~100 ns and "
-                "1.3-1.4x at 300-450 ns; tools/dem-pack/README.md).\n",
+                "barrier of two OpenMP threads %.2f us (two threads scaled 1.8-2.0x at ~100 ns and "
+                "1.4-1.5x at 380-490 ns; tools/dem-pack/README.md).\n",
                 probe.round_trip_ns, probe.barrier_us);
   else
     std::printf("Two cores here: the round-trip probe did not finish in 2 s (a busy machine: "

@@ -255,7 +255,8 @@ class Engine {
   /// equal blocks while no split fits.
   void team_block(std::size_t& i0, std::size_t& i1) const;
   /// The calling thread's particles for the drift and the sums, whose cost is nearly the
-  /// same per particle: equal blocks. (Using the pair blocks here left the thread with the
+  /// same per particle: blocks by the particle shares (equal to start, then following the
+  /// threads' timings). (Using the pair blocks here left the thread with the
   /// light, young rows most of the particles; measured: 20 % of a two-thread step waiting.)
   void particle_block(std::size_t& i0, std::size_t& i1) const;
   void accumulate(std::size_t i);  // f_[i], t_[i] from the stored pair outputs

@@ -15,7 +15,7 @@ plot 'collapse_0_model.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit,
      'collapse_0.dat' index 1 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 2 title 'Z = 6.149', \
      'collapse_0.dat' index 2 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 3 title 'Z = 5.466', \
      'collapse_0.dat' index 3 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 4 title 'Z = 3.924', \
-     'collapse_0.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 5 title 'Z = 3.898', \
+     'collapse_0.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 5 title 'Z = 3.906', \
      'collapse_0.dat' index 5 using 1:2:3 with yerrorbars pt 7 ps 0.6 lc 6 title 'Z = 3.927'
 set terminal svg size 900,600 enhanced
 set output out.'.svg'

@@ -151,9 +151,12 @@ namespace {
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-}  // namespace
-
-namespace {
+// Cumulative shares of nt threads, each 1/nt: [0, 1/nt, ..., 1].
+std::vector<double> equal_cuts(std::size_t nt) {
+  std::vector<double> c(nt + 1);
+  for (std::size_t t = 0; t <= nt; ++t) c[t] = static_cast<double>(t) / static_cast<double>(nt);
+  return c;
+}
 // The calling thread's place in the enclosing parallel region (0 of 1 outside one).
 int team_rank() {
 #ifdef _OPENMP
@@ -430,9 +433,7 @@ void Engine::prepare_team() {
   step_barrier_.reset(s_.threads);
   phase_times_.assign(nt, PhaseTimes{});
   if (pair_cut_.size() != nt + 1 || particle_cut_.size() != nt + 1) {  // equal shares to start
-    pair_cut_.resize(nt + 1);
-    for (std::size_t t = 0; t <= nt; ++t) pair_cut_[t] = static_cast<double>(t) / static_cast<double>(nt);
-    particle_cut_ = pair_cut_;
+    pair_cut_ = particle_cut_ = equal_cuts(nt);
     shares_fixed_ = false;  // fixed shares were for another thread count
     if (!split_work_.empty()) place_pair_split();
   }
@@ -492,13 +493,8 @@ void Engine::fix_thread_shares(std::vector<double> pair_cut, std::vector<double>
   if (!valid(pair_cut) || !valid(particle_cut))
     throw InputError("thread shares: threads + 1 increasing fractions from 0 to 1 expected");
   const std::size_t nt = static_cast<std::size_t>(s_.threads);
-  auto equal = [nt] {
-    std::vector<double> c(nt + 1);
-    for (std::size_t t = 0; t <= nt; ++t) c[t] = static_cast<double>(t) / static_cast<double>(nt);
-    return c;
-  };
-  pair_cut_ = pair_cut.empty() ? equal() : std::move(pair_cut);
-  particle_cut_ = particle_cut.empty() ? equal() : std::move(particle_cut);
+  pair_cut_ = pair_cut.empty() ? equal_cuts(nt) : std::move(pair_cut);
+  particle_cut_ = particle_cut.empty() ? equal_cuts(nt) : std::move(particle_cut);
   shares_fixed_ = true;
   if (!split_work_.empty()) place_pair_split();
 }
